@@ -1,0 +1,313 @@
+//! Persistent contact state: ball–ball pairs, parallel bonds, smooth joints, ball–wall pairs.
+//!
+//! Layout (structure-of-arrays, sorted by the key (i, j) with i < j):
+//!
+//! * `pairs`: every neighbour pair, with its model tag, its link into `bonds` or `joints`, the
+//!   stored linear shear force, and the output slots of the last force pass (force on j, torque
+//!   on i, torque on j). Each slot is written by exactly one work item.
+//! * `bonds`, `joints`: one record per installed parallel bond / smooth joint, also sorted by
+//!   key, so a contiguous range of pairs maps to a contiguous range of bonds; the force pass
+//!   splits both at the same keys and runs the pieces in parallel without sharing.
+//! * `walls`: ball–wall pairs sorted by (particle, wall).
+//! * `adjacency`: CSR list of the pair slots of each particle in pair order, for the
+//!   fixed-order gather of forces.
+//!
+//! A rebuild merges the new candidate pairs with the old list: state carries over for pairs in
+//! both; pairs that left the neighbour range are dropped unless they hold an intact bond or a
+//! joint (those are never deleted while the run lasts, physics.md §10.3).
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Vec3;
+use crate::models::parallel_bond::{BondParams, BondState, BondStatus};
+use crate::models::smooth_joint::{JointParams, JointState};
+
+/// Link value meaning "no bond or joint".
+pub const NO_LINK: u32 = u32::MAX;
+
+/// The model that acts at a ball–ball pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(u8)]
+pub enum PairModel {
+    /// Linear contact only.
+    Linear = 0,
+    /// Linear contact plus an intact parallel bond (`link` = bond index).
+    ParallelBond = 1,
+    /// Smooth joint instead of the linear contact (`link` = joint index).
+    SmoothJoint = 2,
+}
+
+/// A parallel bond record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParallelBond {
+    /// Lower particle index.
+    pub i: u32,
+    /// Higher particle index.
+    pub j: u32,
+    /// Fixed properties.
+    pub params: BondParams,
+    /// Forces and moments.
+    pub state: BondState,
+    /// Intact or broken.
+    pub status: BondStatus,
+}
+
+/// A smooth-joint record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SmoothJoint {
+    /// Lower particle index.
+    pub i: u32,
+    /// Higher particle index.
+    pub j: u32,
+    /// Fixed properties.
+    pub params: JointParams,
+    /// Normal, forces, bonded flag.
+    pub state: JointState,
+    /// Whether the joint was bonded when installed (for damage ratios).
+    pub installed_bonded: bool,
+}
+
+/// Ball–ball neighbour pairs (structure-of-arrays).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PairSet {
+    /// Lower particle index.
+    pub i: Vec<u32>,
+    /// Higher particle index.
+    pub j: Vec<u32>,
+    /// Model tag.
+    pub model: Vec<PairModel>,
+    /// Index into bonds or joints, or [`NO_LINK`].
+    pub link: Vec<u32>,
+    /// Stored linear shear force (N, on particle j).
+    pub shear: Vec<Vec3>,
+    /// Output slot: total force on particle j (N); particle i gets the opposite.
+    pub force: Vec<Vec3>,
+    /// Output slot: torque on particle i (N·m).
+    pub torque_i: Vec<Vec3>,
+    /// Output slot: torque on particle j (N·m).
+    pub torque_j: Vec<Vec3>,
+}
+
+impl PairSet {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// Whether there are no pairs.
+    pub fn is_empty(&self) -> bool {
+        self.i.is_empty()
+    }
+
+    #[inline]
+    pub(crate) fn key(&self, k: usize) -> u64 {
+        pair_key(self.i[k], self.j[k])
+    }
+
+    fn push_from(&mut self, other: &PairSet, k: usize) {
+        self.i.push(other.i[k]);
+        self.j.push(other.j[k]);
+        self.model.push(other.model[k]);
+        self.link.push(other.link[k]);
+        self.shear.push(other.shear[k]);
+        self.force.push(other.force[k]);
+        self.torque_i.push(other.torque_i[k]);
+        self.torque_j.push(other.torque_j[k]);
+    }
+
+    fn push_new(&mut self, i: u32, j: u32) {
+        self.i.push(i);
+        self.j.push(j);
+        self.model.push(PairModel::Linear);
+        self.link.push(NO_LINK);
+        self.shear.push(Vec3::ZERO);
+        self.force.push(Vec3::ZERO);
+        self.torque_i.push(Vec3::ZERO);
+        self.torque_j.push(Vec3::ZERO);
+    }
+}
+
+/// Ball–wall pairs (structure-of-arrays, sorted by (particle, wall)).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WallPairSet {
+    /// Particle index.
+    pub particle: Vec<u32>,
+    /// Wall index.
+    pub wall: Vec<u16>,
+    /// Stored shear force on the particle (N).
+    pub shear: Vec<Vec3>,
+    /// Output slot: force on the particle (N).
+    pub force: Vec<Vec3>,
+    /// Output slot: torque on the particle (N·m).
+    pub torque: Vec<Vec3>,
+    /// Output slot: normal force (N, ≥ 0).
+    pub normal: Vec<f64>,
+    /// Output slot: normal stiffness when touching, else 0 (N/m).
+    pub kn: Vec<f64>,
+}
+
+impl WallPairSet {
+    /// Number of ball–wall pairs.
+    pub fn len(&self) -> usize {
+        self.particle.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.particle.is_empty()
+    }
+}
+
+/// All persistent contact state of a world.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Interactions {
+    /// Ball–ball pairs.
+    pub pairs: PairSet,
+    /// Parallel bonds, sorted by key.
+    pub bonds: Vec<ParallelBond>,
+    /// Smooth joints, sorted by key.
+    pub joints: Vec<SmoothJoint>,
+    /// Ball–wall pairs.
+    pub walls: WallPairSet,
+    /// CSR start of each particle's entries in `adjacency` (length = particles + 1).
+    pub adjacency_start: Vec<u32>,
+    /// Entries `pair << 1 | side`, side 0 when the particle is the pair's i, 1 when it is j.
+    pub adjacency: Vec<u32>,
+    /// Positions at the last rebuild (m), for the rebuild trigger.
+    pub reference_pos: Vec<Vec3>,
+    /// Number of parallel bonds installed so far (for damage ratios).
+    pub bonds_installed: usize,
+    /// Number of bonded smooth joints installed so far.
+    pub joints_installed: usize,
+    /// Number of rebuilds so far.
+    pub rebuilds: u64,
+}
+
+/// Sort key of a pair (i < j).
+#[inline(always)]
+pub fn pair_key(i: u32, j: u32) -> u64 {
+    ((i as u64) << 32) | j as u64
+}
+
+impl Interactions {
+    /// Merge freshly detected candidate pairs (sorted) into the pair list.
+    pub(crate) fn merge_pairs(&mut self, candidates: &[(u32, u32)]) {
+        let old = std::mem::take(&mut self.pairs);
+        let mut new = PairSet::default();
+        let cap = candidates.len() + self.bonds.len() / 8 + 16;
+        new.i.reserve(cap);
+        let (mut a, mut b) = (0usize, 0usize);
+        while a < old.len() || b < candidates.len() {
+            let ka = if a < old.len() { old.key(a) } else { u64::MAX };
+            let kb = if b < candidates.len() {
+                pair_key(candidates[b].0, candidates[b].1)
+            } else {
+                u64::MAX
+            };
+            if ka == kb {
+                new.push_from(&old, a);
+                a += 1;
+                b += 1;
+            } else if ka < kb {
+                if old.model[a] != PairModel::Linear {
+                    new.push_from(&old, a);
+                }
+                a += 1;
+            } else {
+                new.push_new(candidates[b].0, candidates[b].1);
+                b += 1;
+            }
+        }
+        self.pairs = new;
+    }
+
+    /// Merge ball–wall candidates (sorted) into the wall-pair list.
+    pub(crate) fn merge_walls(&mut self, candidates: &[(u32, u16)]) {
+        let old = std::mem::take(&mut self.walls);
+        let key = |p: u32, w: u16| ((p as u64) << 16) | w as u64;
+        let mut new = WallPairSet::default();
+        let mut a = 0usize;
+        for &(p, w) in candidates {
+            let kb = key(p, w);
+            while a < old.len() && key(old.particle[a], old.wall[a]) < kb {
+                a += 1;
+            }
+            let shear = if a < old.len() && key(old.particle[a], old.wall[a]) == kb {
+                old.shear[a]
+            } else {
+                Vec3::ZERO
+            };
+            new.particle.push(p);
+            new.wall.push(w);
+            new.shear.push(shear);
+            new.force.push(Vec3::ZERO);
+            new.torque.push(Vec3::ZERO);
+            new.normal.push(0.0);
+            new.kn.push(0.0);
+        }
+        self.walls = new;
+    }
+
+    /// Rebuild the CSR adjacency of the pairs for `n` particles.
+    pub(crate) fn rebuild_adjacency(&mut self, n: usize) {
+        let mut start = vec![0u32; n + 1];
+        for k in 0..self.pairs.len() {
+            start[self.pairs.i[k] as usize + 1] += 1;
+            start[self.pairs.j[k] as usize + 1] += 1;
+        }
+        for p in 1..=n {
+            start[p] += start[p - 1];
+        }
+        let mut fill = start.clone();
+        let mut adj = vec![0u32; 2 * self.pairs.len()];
+        for k in 0..self.pairs.len() {
+            let (i, j) = (self.pairs.i[k] as usize, self.pairs.j[k] as usize);
+            adj[fill[i] as usize] = (k as u32) << 1;
+            fill[i] += 1;
+            adj[fill[j] as usize] = ((k as u32) << 1) | 1;
+            fill[j] += 1;
+        }
+        self.adjacency_start = start;
+        self.adjacency = adj;
+    }
+
+    /// Index of the pair (i, j) (either order), if it is in the list.
+    pub fn find_pair(&self, i: u32, j: u32) -> Option<usize> {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let key = pair_key(a, b);
+        let (mut lo, mut hi) = (0usize, self.pairs.len());
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            let k = self.pairs.key(mid);
+            if k < key {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        (lo < self.pairs.len() && self.pairs.key(lo) == key).then_some(lo)
+    }
+
+    /// First bond index whose key is ≥ `key`.
+    pub(crate) fn bond_lower_bound(&self, key: u64) -> usize {
+        self.bonds.partition_point(|b| pair_key(b.i, b.j) < key)
+    }
+
+    /// First joint index whose key is ≥ `key`.
+    pub(crate) fn joint_lower_bound(&self, key: u64) -> usize {
+        self.joints.partition_point(|b| pair_key(b.i, b.j) < key)
+    }
+
+    /// Number of intact parallel bonds.
+    pub fn intact_bonds(&self) -> usize {
+        self.bonds
+            .iter()
+            .filter(|b| b.status == BondStatus::Intact)
+            .count()
+    }
+
+    /// Number of joints still bonded.
+    pub fn bonded_joints(&self) -> usize {
+        self.joints.iter().filter(|j| j.state.bonded).count()
+    }
+}

@@ -1,0 +1,111 @@
+//! Small-vector math shared by the whole engine.
+//!
+//! Every vector in the engine is a [`Vec3`] (glam's `DVec3`, f64, SI units). This module also
+//! holds the two rotations that carry stored shear-type vectors (linear shear force, bond shear
+//! force, bond bending moment) onto a contact plane that has turned during a step
+//! (physics.md §1.5). Both are exact rotations (no first-order drift), so a rigidly rotated
+//! loaded contact keeps the magnitude of its stored vectors to round-off.
+
+/// The engine's vector type: three f64 components, SI units.
+pub type Vec3 = glam::DVec3;
+
+/// Rotate `v` by the minimal rotation that maps the unit vector `from` onto the unit vector `to`
+/// (Rodrigues' formula written without trigonometry).
+///
+/// With `a = from × to` and `c = from · to`, the rotation is `c v + a × v + a (a·v)/(1 + c)`.
+/// When the two normals are (nearly) opposite the rotation is undefined; `v` is returned
+/// unchanged, which cannot happen for a contact normal within one time step.
+#[inline(always)]
+pub fn rotate_between(v: Vec3, from: Vec3, to: Vec3) -> Vec3 {
+    let a = from.cross(to);
+    let c = from.dot(to);
+    if c <= -0.5 {
+        return v;
+    }
+    v * c + a.cross(v) + a * (a.dot(v) / (1.0 + c))
+}
+
+/// Rotate `v`, which lies in the plane normal to the unit vector `n`, about `n` by `angle`
+/// radians, using the Cayley (rational) form so that the magnitude is preserved exactly.
+///
+/// The rotation angle is `2 atan(angle/2)`, which equals `angle` to third order; for the twist of
+/// a contact during one time step (`angle` ≪ 1) the difference is far below round-off.
+#[inline(always)]
+pub fn twist_in_plane(v: Vec3, n: Vec3, angle: f64) -> Vec3 {
+    let h = 0.5 * angle;
+    let h2 = h * h;
+    let inv = 1.0 / (1.0 + h2);
+    v * ((1.0 - h2) * inv) + n.cross(v) * (2.0 * h * inv)
+}
+
+/// Remove the component of `v` along the unit vector `n` (projection onto the contact plane).
+#[inline(always)]
+pub fn project_to_plane(v: Vec3, n: Vec3) -> Vec3 {
+    v - n * v.dot(n)
+}
+
+/// An axis-aligned box, used for the simulation domain and grid bounds (m).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Aabb {
+    /// Lower corner (m).
+    pub min: Vec3,
+    /// Upper corner (m).
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// A box from its two corners.
+    pub fn new(min: Vec3, max: Vec3) -> Self {
+        Self { min, max }
+    }
+
+    /// Whether `p` lies inside the box (boundary included).
+    #[inline]
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    /// The box grown by `margin` on every side.
+    pub fn expanded(&self, margin: f64) -> Self {
+        Self::new(
+            self.min - Vec3::splat(margin),
+            self.max + Vec3::splat(margin),
+        )
+    }
+
+    /// Edge lengths (m).
+    pub fn size(&self) -> Vec3 {
+        self.max - self.min
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotate_between_maps_normals_and_keeps_length() {
+        let from = Vec3::new(1.0, 0.0, 0.0);
+        let to = Vec3::new(0.6, 0.8, 0.0);
+        let v = Vec3::new(0.0, 0.0, 2.0);
+        let r = rotate_between(v, from, to);
+        assert!((r.length() - 2.0).abs() < 1e-15);
+        // the rotation axis is z, so a vector along z is unchanged
+        assert!((r - v).length() < 1e-15);
+        let w = Vec3::new(0.0, 3.0, 0.0);
+        let rw = rotate_between(w, from, to);
+        assert!((rw - Vec3::new(-2.4, 1.8, 0.0)).length() < 1e-14);
+        assert!((rotate_between(from, from, to) - to).length() < 1e-15);
+    }
+
+    #[test]
+    fn twist_keeps_length_and_turns() {
+        let n = Vec3::Z;
+        let v = Vec3::new(1.0, 0.0, 0.0);
+        let angle = 1e-3;
+        let r = twist_in_plane(v, n, angle);
+        assert!((r.length() - 1.0).abs() < 1e-15);
+        let turned = r.y.atan2(r.x);
+        assert!((turned - 2.0 * (angle / 2.0f64).atan()).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,62 @@
+//! Contact models, each a pure function of the step's contact kinematics and its own state.
+//!
+//! | model | module | used for |
+//! |---|---|---|
+//! | linear (PFC `linear`) | [`linear`] | every unbonded ball–ball and ball–wall contact |
+//! | linear parallel bond (PFC `linearpbond`) | [`parallel_bond`] | intra-grain contacts |
+//! | smooth joint (PFC `smoothjoint`) | [`smooth_joint`] | grain-boundary contacts |
+//!
+//! Each model has one documentation page in `docs/models/` and one golden-value data file in
+//! `crates/gbdem-engine/tests/data/`. The force pass in [`crate::step`] computes the
+//! [`Kinematics`] of a contact once and hands it to the model(s) of that contact.
+//!
+//! Sign conventions (physics.md §1): the normal `n` points from particle 1 to particle 2;
+//! normal forces are positive in compression; forces are the forces on particle 2 (particle 1
+//! gets the opposite); bond moments act on particle 2.
+
+pub mod linear;
+pub mod parallel_bond;
+pub mod smooth_joint;
+
+use crate::math::{Vec3, project_to_plane, rotate_between, twist_in_plane};
+
+/// Relative motion of a contact during one step (physics.md §1.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kinematics {
+    /// Unit contact normal now (from particle 1 to particle 2).
+    pub n: Vec3,
+    /// Unit contact normal at the previous step.
+    pub n_old: Vec3,
+    /// Gap = distance − (R1 + R2) (m); negative means overlap.
+    pub gap: f64,
+    /// Translational displacement increment of particle 2 relative to particle 1 at the
+    /// contact point, including the spin terms (m).
+    pub du: Vec3,
+    /// Relative rotation increment (ω2 − ω1)·Δt (rad).
+    pub dtheta: Vec3,
+    /// Rotation of the contact plane about `n` during the step, ½(ω1 + ω2)·n Δt (rad).
+    pub twist: f64,
+}
+
+impl Kinematics {
+    /// Normal displacement increment Δuₙ (m, positive = opening).
+    #[inline(always)]
+    pub fn du_normal(&self) -> f64 {
+        self.du.dot(self.n)
+    }
+
+    /// Shear displacement increment Δuₛ (m), in the contact plane.
+    #[inline(always)]
+    pub fn du_shear(&self) -> Vec3 {
+        self.du - self.n * self.du.dot(self.n)
+    }
+
+    /// Carry a stored tangent-plane vector (shear force, bending moment) onto the current
+    /// contact plane: exact tilt from `n_old` to `n`, then the twist about `n`, then a
+    /// projection that removes round-off drift (physics.md §1.5).
+    #[inline(always)]
+    pub fn carry(&self, v: Vec3) -> Vec3 {
+        let tilted = rotate_between(v, self.n_old, self.n);
+        project_to_plane(twist_in_plane(tilted, self.n, self.twist), self.n)
+    }
+}

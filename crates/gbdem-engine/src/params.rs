@@ -1,0 +1,61 @@
+//! All constants that control a step, in one struct (the rapier habit).
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::Vec3;
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TimeStepMode {
+    /// Automatic: Δt = `safety` × min over particles of min(√(m/k_tran), √(I/k_rot)), from the
+    /// per-particle stiffness sums (physics.md §2.2), refreshed every
+    /// [`StepParams::timestep_refresh_interval`] steps and after every neighbour-list rebuild.
+    Auto {
+        /// Safety factor f (dimensionless, 0 < f ≤ 1).
+        safety: f64,
+    },
+    /// A fixed time step (s).
+    Fixed(f64),
+}
+
+/// Default time-step safety factor. With k_tran = Σ(kn + ks) and k_rot = Σ ks·(lever arm)²
+/// the estimate is already below the central-difference limit 2/ω_max of a two-ball contact
+/// for κ* ≥ 1; 0.8 leaves a further margin for contacts that form during a step (§2.2 leaves the
+/// PFC value unverified; the undamped energy tests confirm stability at this value).
+pub const DEFAULT_TIMESTEP_SAFETY: f64 = 0.8;
+
+/// Every constant of the step pipeline.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepParams {
+    /// Time-step rule.
+    pub timestep: TimeStepMode,
+    /// Steps between refreshes of the automatic time step (and of scaled masses).
+    pub timestep_refresh_interval: u64,
+    /// Local non-viscous damping coefficient α (physics.md §2.3), 0 ≤ α < 1. Default 0.7.
+    pub local_damping: f64,
+    /// Gravitational acceleration (m/s²). Default zero.
+    pub gravity: Vec3,
+    /// Neighbour-list skin (m): pairs closer than R1 + R2 + skin are tracked; the list is rebuilt
+    /// when a particle or wall has moved more than half the skin.
+    pub skin: f64,
+    /// Density scaling for quasi-static genesis (physics.md §2.4): the inertial mass of every
+    /// particle is set to k_tran·(Δt/f)² and its inertia to k_rot·(Δt/f)² so that each particle's
+    /// own stability limit equals the fixed Δt. Needs [`TimeStepMode::Fixed`]. Off by default;
+    /// never use it for runs whose dynamics or AE are analysed.
+    pub density_scaling: bool,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        Self {
+            timestep: TimeStepMode::Auto {
+                safety: DEFAULT_TIMESTEP_SAFETY,
+            },
+            timestep_refresh_interval: 100,
+            local_damping: 0.7,
+            gravity: Vec3::ZERO,
+            skin: 1e-4,
+            density_scaling: false,
+        }
+    }
+}

@@ -1,0 +1,827 @@
+//! The step pipeline. One call of [`World::step`] runs, in this order:
+//!
+//! 1. **time step**: refresh the automatic Δt (and scaled masses) every
+//!    `timestep_refresh_interval` steps;
+//! 2. **motion**: central-difference update of every particle from the forces of the last
+//!    pass, with local damping (v ← v + (F + F_d)/m Δt, x ← x + vΔt), then the walls;
+//!    energies; fault check (non-finite state, particle outside the domain);
+//! 3. **detection**: rebuild the neighbour list if anything moved more than half the skin;
+//! 4. **forces**: every pair and ball–wall pair writes its force and torques into its own slot
+//!    (parallel, fixed chunks); bond and joint breaks become [`crate::CrackEvent`]s;
+//! 5. **gather**: every particle sums its slots in a fixed order (parallel over particles), then
+//!    wall contacts and applied loads are added in list order; wall force totals are summed.
+//!
+//! Every parallel loop works on fixed-size chunks and writes only its own slots; every sum
+//! over chunks is taken in chunk order. The result is bitwise identical for any thread count.
+
+use rayon::prelude::*;
+
+use crate::error::EngineError;
+use crate::events::{BondKind, BreakMode, CrackEvent};
+use crate::interactions::{PairModel, ParallelBond, SmoothJoint};
+use crate::materials::{MaterialTable, ball_ball_stiffness, ball_wall_stiffness};
+use crate::math::Vec3;
+use crate::models::parallel_bond::{self, BondOutcome, BondStatus};
+use crate::models::{Kinematics, linear, smooth_joint};
+use crate::params::TimeStepMode;
+use crate::particles::FLAG_FIXED_VELOCITY;
+use crate::world::World;
+
+/// Pairs per parallel work item in the force pass.
+pub(crate) const PAIR_CHUNK: usize = 1024;
+/// Particles per parallel work item in the motion and gather passes.
+pub(crate) const PARTICLE_CHUNK: usize = 1024;
+
+/// Split `s` into consecutive pieces starting at the offsets in `starts` (increasing, first 0).
+fn split_at_offsets<'a, T>(mut s: &'a mut [T], starts: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(starts.len());
+    let mut at = 0usize;
+    for w in 0..starts.len() {
+        let end = starts.get(w + 1).copied().unwrap_or(at + s.len());
+        let (head, tail) = s.split_at_mut(end - at);
+        out.push(head);
+        s = tail;
+        at = end;
+    }
+    out
+}
+
+/// Read-only inputs of the force pass.
+struct PassInput<'a> {
+    pos: &'a [Vec3],
+    vel: &'a [Vec3],
+    angvel: &'a [Vec3],
+    radius: &'a [f64],
+    material: &'a [u16],
+    materials: &'a MaterialTable,
+    pi: &'a [u32],
+    pj: &'a [u32],
+    link: &'a [u32],
+    /// Δt used for the displacement increments: the step's Δt, or 0 for a force pass that
+    /// follows no motion (preparation, bond installation).
+    increment_dt: f64,
+    step: u64,
+    time: f64,
+}
+
+/// Mutable slots of one chunk of pairs and of the bonds and joints they link to.
+struct PairChunk<'a> {
+    start: usize,
+    model: &'a mut [PairModel],
+    shear: &'a mut [Vec3],
+    force: &'a mut [Vec3],
+    torque_i: &'a mut [Vec3],
+    torque_j: &'a mut [Vec3],
+    bonds: &'a mut [ParallelBond],
+    bond_start: usize,
+    joints: &'a mut [SmoothJoint],
+    joint_start: usize,
+}
+
+/// What one chunk of the force pass reports.
+#[derive(Default)]
+struct ChunkReport {
+    slip: f64,
+    released: f64,
+    active: usize,
+    events: Vec<CrackEvent>,
+}
+
+/// Geometry and relative motion of the pair (a, b).
+#[inline(always)]
+fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> (Kinematics, Vec3) {
+    let (ra, rb) = (inp.radius[a], inp.radius[b]);
+    let dist = dist2.sqrt();
+    let n = d / dist;
+    let gap = dist - (ra + rb);
+    let xa = inp.pos[a];
+    let xc = xa + n * (ra + 0.5 * gap);
+    let (va, vb) = (inp.vel[a], inp.vel[b]);
+    let (wa, wb) = (inp.angvel[a], inp.angvel[b]);
+    let ca = xc - xa;
+    let cb = xc - inp.pos[b];
+    let dt = inp.increment_dt;
+    let du = ((vb + wb.cross(cb)) - (va + wa.cross(ca))) * dt;
+    let d_old = d - (vb - va) * dt;
+    let n_old = d_old / d_old.length();
+    let kin = Kinematics {
+        n,
+        n_old,
+        gap,
+        du,
+        dtheta: (wb - wa) * dt,
+        twist: 0.5 * (wa + wb).dot(n) * dt,
+    };
+    (kin, xc)
+}
+
+fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
+    let mut rep = ChunkReport::default();
+    for local in 0..c.model.len() {
+        let k = c.start + local;
+        let a = inp.pi[k] as usize;
+        let b = inp.pj[k] as usize;
+        let d = inp.pos[b] - inp.pos[a];
+        let dist2 = d.length_squared();
+        let rsum = inp.radius[a] + inp.radius[b];
+        let model = c.model[local];
+        if model == PairModel::Linear && dist2 >= rsum * rsum {
+            c.shear[local] = Vec3::ZERO;
+            c.force[local] = Vec3::ZERO;
+            c.torque_i[local] = Vec3::ZERO;
+            c.torque_j[local] = Vec3::ZERO;
+            continue;
+        }
+        let (kin, xc) = pair_kinematics(inp, a, b, d, dist2);
+        let n = kin.n;
+        let mut f: Vec3;
+        let mut moment = Vec3::ZERO;
+        match model {
+            PairModel::Linear | PairModel::ParallelBond => {
+                let pm = inp.materials.pair(inp.material[a], inp.material[b]);
+                let (kn, ks) = ball_ball_stiffness(inp.radius[a], inp.radius[b], pm);
+                let lp = linear::LinearParams {
+                    kn,
+                    ks,
+                    fric: pm.fric,
+                };
+                let lf = linear::update(&kin, &lp, &mut c.shear[local]);
+                f = lf.total(n);
+                rep.slip += lf.slip_energy;
+                if kin.gap < 0.0 {
+                    rep.active += 1;
+                }
+                if model == PairModel::ParallelBond {
+                    if kin.gap >= 0.0 {
+                        rep.active += 1;
+                    }
+                    let bond = &mut c.bonds[inp.link[k] as usize - c.bond_start];
+                    match parallel_bond::update(&kin, &bond.params, &mut bond.state) {
+                        BondOutcome::Intact => {
+                            f += n * bond.state.normal + bond.state.shear;
+                            moment = n * bond.state.twist + bond.state.bend;
+                        }
+                        BondOutcome::Broken {
+                            mode,
+                            before,
+                            energy,
+                        } => {
+                            bond.status = match mode {
+                                BreakMode::Tensile => BondStatus::BrokenTension,
+                                BreakMode::Shear => BondStatus::BrokenShear,
+                            };
+                            c.model[local] = PairModel::Linear;
+                            rep.released += energy;
+                            rep.events.push(CrackEvent {
+                                step: inp.step,
+                                time: inp.time,
+                                position: xc,
+                                normal: n,
+                                radius: bond.params.radius,
+                                area: bond.params.area(),
+                                mode,
+                                kind: BondKind::ParallelBond,
+                                particle1: a as u32,
+                                particle2: b as u32,
+                                normal_force: before.normal,
+                                shear_force: before.shear,
+                                twist_moment: before.twist,
+                                bend_moment: before.bend,
+                                released_energy: energy,
+                            });
+                        }
+                    }
+                }
+            }
+            PairModel::SmoothJoint => {
+                let joint = &mut c.joints[inp.link[k] as usize - c.joint_start];
+                let out = smooth_joint::update(kin.du, &joint.params, &mut joint.state);
+                f = joint.state.normal * out.normal + out.shear;
+                rep.slip += out.slip_energy;
+                if joint.state.bonded || out.normal > 0.0 {
+                    rep.active += 1;
+                }
+                if let Some((mode, fnb, fsb, energy)) = out.broke {
+                    rep.released += energy;
+                    rep.events.push(CrackEvent {
+                        step: inp.step,
+                        time: inp.time,
+                        position: xc,
+                        normal: joint.state.normal,
+                        radius: joint.params.radius,
+                        area: joint.params.area(),
+                        mode,
+                        kind: BondKind::SmoothJoint,
+                        particle1: a as u32,
+                        particle2: b as u32,
+                        normal_force: fnb,
+                        shear_force: fsb,
+                        twist_moment: 0.0,
+                        bend_moment: Vec3::ZERO,
+                        released_energy: energy,
+                    });
+                }
+            }
+        }
+        let ca = xc - inp.pos[a];
+        let cb = xc - inp.pos[b];
+        c.force[local] = f;
+        c.torque_i[local] = ca.cross(-f) - moment;
+        c.torque_j[local] = cb.cross(f) + moment;
+    }
+    rep
+}
+
+/// One chunk of the motion pass: (chunk index, ((positions, velocities), spins)).
+type MotionChunk<'a> = (usize, ((&'a mut [Vec3], &'a mut [Vec3]), &'a mut [Vec3]));
+
+/// Totals of one motion chunk.
+#[derive(Default, Clone, Copy)]
+struct MotionReport {
+    damping: f64,
+    body_work: f64,
+    boundary_work: f64,
+    max_disp2: f64,
+    bad: Option<(usize, &'static str)>,
+}
+
+impl World {
+    /// Advance the world by one step (see the module documentation for the stage order).
+    ///
+    /// On a fault (non-finite state, a particle outside the domain) the error names the step
+    /// and the particle; the world is left in the faulty state so the caller can save it.
+    pub fn step(&mut self) -> Result<(), EngineError> {
+        if !self.ready {
+            self.prepare()?;
+        }
+        if self
+            .step_count
+            .is_multiple_of(self.params.timestep_refresh_interval.max(1))
+            && self.step_count > 0
+        {
+            self.refresh_timestep()?;
+        }
+        self.motion()?;
+        self.step_count += 1;
+        self.time += self.dt;
+        if self.needs_rebuild() {
+            self.rebuild();
+        }
+        self.force_pass(true);
+        Ok(())
+    }
+
+    /// Run `n` steps, stopping at the first fault.
+    pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Build the neighbour list, choose the time step and compute the forces of the current
+    /// state. Called automatically by the first [`World::step`]; call it explicitly to read
+    /// forces before stepping.
+    pub fn prepare(&mut self) -> Result<(), EngineError> {
+        self.validate()?;
+        self.rebuild();
+        self.refresh_timestep()?;
+        self.force_pass(false);
+        self.ready = true;
+        Ok(())
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let half = 0.5 * self.params.skin;
+        self.max_displacement > half || self.walls.iter().any(|w| w.moved_since_rebuild > half)
+    }
+
+    /// Rebuild the neighbour list now (contact history is kept).
+    pub fn rebuild(&mut self) {
+        let p = &self.particles;
+        let skin = self.params.skin;
+        let pairs = crate::detection::neighbors::ball_pairs(&p.pos, &p.radius, skin);
+        let wall_pairs =
+            crate::detection::neighbors::wall_pairs(&p.pos, &p.radius, &self.walls, skin);
+        self.contacts.merge_pairs(&pairs);
+        self.contacts.merge_walls(&wall_pairs);
+        self.contacts.rebuild_adjacency(p.len());
+        self.contacts.reference_pos.clone_from(&p.pos);
+        self.contacts.rebuilds += 1;
+        self.max_displacement = 0.0;
+        for w in &mut self.walls {
+            w.moved_since_rebuild = 0.0;
+        }
+    }
+
+    fn motion(&mut self) -> Result<(), EngineError> {
+        let dt = self.dt;
+        let alpha = self.params.local_damping;
+        let g = self.params.gravity;
+        let p = &mut self.particles;
+        let (force, torque) = (&p.force, &p.torque);
+        let (inv_m, inv_i, mass, flags) = (&p.inv_mass, &p.inv_inertia, &p.mass, &p.flags);
+        let reference = &self.contacts.reference_pos;
+        let domain = self.domain;
+        let work = |(c, ((pos, vel), angvel)): MotionChunk| {
+            let mut rep = MotionReport::default();
+            for l in 0..pos.len() {
+                let i = c * PARTICLE_CHUNK + l;
+                if flags[i] & FLAG_FIXED_VELOCITY != 0 {
+                    rep.boundary_work -= (force[i].dot(vel[l]) + torque[i].dot(angvel[l])) * dt;
+                } else {
+                    let f = force[i] + g * mass[i];
+                    let t = torque[i];
+                    let fd = damping_force(f, vel[l], alpha);
+                    let td = damping_force(t, angvel[l], alpha);
+                    let v = vel[l] + (f + fd) * (inv_m[i] * dt);
+                    let w = angvel[l] + (t + td) * (inv_i[i] * dt);
+                    rep.damping -= (fd.dot(v) + td.dot(w)) * dt;
+                    rep.body_work += (g * mass[i]).dot(v) * dt;
+                    vel[l] = v;
+                    angvel[l] = w;
+                }
+                pos[l] += vel[l] * dt;
+                let d2 = (pos[l] - reference[i]).length_squared();
+                rep.max_disp2 = rep.max_disp2.max(d2);
+                if rep.bad.is_none() {
+                    if !pos[l].is_finite() {
+                        rep.bad = Some((i, "position"));
+                    } else if !vel[l].is_finite() {
+                        rep.bad = Some((i, "velocity"));
+                    } else if !angvel[l].is_finite() {
+                        rep.bad = Some((i, "angular velocity"));
+                    } else if !domain.contains(pos[l]) {
+                        rep.bad = Some((i, "domain"));
+                    }
+                }
+            }
+            rep
+        };
+        let reports: Vec<MotionReport> = if p.pos.len() <= PARTICLE_CHUNK {
+            p.pos
+                .chunks_mut(PARTICLE_CHUNK)
+                .zip(p.vel.chunks_mut(PARTICLE_CHUNK))
+                .zip(p.angvel.chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .map(work)
+                .collect()
+        } else {
+            p.pos
+                .par_chunks_mut(PARTICLE_CHUNK)
+                .zip(p.vel.par_chunks_mut(PARTICLE_CHUNK))
+                .zip(p.angvel.par_chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .map(work)
+                .collect()
+        };
+        let mut max_disp2 = 0.0f64;
+        let mut bad = None;
+        for r in &reports {
+            self.energy.damping += r.damping;
+            self.energy.body_work += r.body_work;
+            self.energy.boundary_work += r.boundary_work;
+            max_disp2 = max_disp2.max(r.max_disp2);
+            if bad.is_none() {
+                bad = r.bad;
+            }
+        }
+        for load in &self.loads {
+            let i = load.particle as usize;
+            self.energy.boundary_work +=
+                (load.force.dot(p.vel[i]) + load.torque.dot(p.angvel[i])) * dt;
+        }
+        for w in &mut self.walls {
+            if !w.enabled {
+                w.advance(dt);
+                continue;
+            }
+            let radial = match w.shape {
+                crate::walls::WallShape::Cylinder { .. } => w.radial_velocity,
+                _ => 0.0,
+            };
+            self.energy.boundary_work -=
+                (w.force.dot(w.velocity) + w.normal_force_sum * radial) * dt;
+            w.advance(dt);
+        }
+        self.max_displacement = max_disp2.sqrt();
+        if let Some((i, what)) = bad {
+            let step = self.step_count + 1;
+            return Err(if what == "domain" {
+                EngineError::LeftDomain {
+                    step,
+                    particle: i,
+                    position: p.pos[i],
+                }
+            } else {
+                EngineError::NonFinite {
+                    step,
+                    particle: i,
+                    quantity: what,
+                }
+            });
+        }
+        Ok(())
+    }
+
+    /// Compute all contact forces of the current state and gather them on the particles.
+    /// `incremental` is true after a motion stage; otherwise (preparation, bond installation)
+    /// no displacement increment is applied, so recomputing forces never moves a contact.
+    pub(crate) fn force_pass(&mut self, incremental: bool) {
+        let npairs = self.contacts.pairs.len();
+        let nchunks = npairs.div_ceil(PAIR_CHUNK);
+        let starts: Vec<usize> = (0..nchunks).map(|c| c * PAIR_CHUNK).collect();
+        let bond_starts: Vec<usize> = starts
+            .iter()
+            .map(|&s| {
+                if s == 0 {
+                    0
+                } else {
+                    self.contacts.bond_lower_bound(self.contacts.pairs.key(s))
+                }
+            })
+            .collect();
+        let joint_starts: Vec<usize> = starts
+            .iter()
+            .map(|&s| {
+                if s == 0 {
+                    0
+                } else {
+                    self.contacts.joint_lower_bound(self.contacts.pairs.key(s))
+                }
+            })
+            .collect();
+        let c = &mut self.contacts;
+        let pairs = &mut c.pairs;
+        let inp = PassInput {
+            pos: &self.particles.pos,
+            vel: &self.particles.vel,
+            angvel: &self.particles.angvel,
+            radius: &self.particles.radius,
+            material: &self.particles.material,
+            materials: &self.materials,
+            pi: &pairs.i,
+            pj: &pairs.j,
+            link: &pairs.link,
+            increment_dt: if incremental { self.dt } else { 0.0 },
+            step: self.step_count,
+            time: self.time,
+        };
+        let mut chunks = Vec::with_capacity(nchunks);
+        if nchunks > 0 {
+            let models = split_at_offsets(&mut pairs.model, &starts);
+            let shears = split_at_offsets(&mut pairs.shear, &starts);
+            let forces = split_at_offsets(&mut pairs.force, &starts);
+            let tis = split_at_offsets(&mut pairs.torque_i, &starts);
+            let tjs = split_at_offsets(&mut pairs.torque_j, &starts);
+            let bonds = split_at_offsets(&mut c.bonds, &bond_starts);
+            let joints = split_at_offsets(&mut c.joints, &joint_starts);
+            let iter = models
+                .into_iter()
+                .zip(shears)
+                .zip(forces)
+                .zip(tis)
+                .zip(tjs)
+                .zip(bonds)
+                .zip(joints)
+                .enumerate();
+            for (ci, ((((((model, shear), force), torque_i), torque_j), bonds), joints)) in iter {
+                chunks.push(PairChunk {
+                    start: starts[ci],
+                    model,
+                    shear,
+                    force,
+                    torque_i,
+                    torque_j,
+                    bonds,
+                    bond_start: bond_starts[ci],
+                    joints,
+                    joint_start: joint_starts[ci],
+                });
+            }
+        }
+        let reports: Vec<ChunkReport> = if chunks.len() <= 1 {
+            chunks.into_iter().map(|ch| force_chunk(&inp, ch)).collect()
+        } else {
+            chunks
+                .into_par_iter()
+                .map(|ch| force_chunk(&inp, ch))
+                .collect()
+        };
+        let mut active = 0;
+        for r in reports {
+            self.energy.slip += r.slip;
+            self.energy.bond_break += r.released;
+            active += r.active;
+            self.events.extend(r.events);
+        }
+        self.active_pairs = active;
+        self.wall_force_pass(incremental);
+        self.gather();
+    }
+
+    fn wall_force_pass(&mut self, incremental: bool) {
+        let dt = if incremental { self.dt } else { 0.0 };
+        let p = &self.particles;
+        let walls = &self.walls;
+        let wp = &mut self.contacts.walls;
+        let (particle, wall) = (&wp.particle, &wp.wall);
+        let slip: Vec<f64> = wp
+            .shear
+            .par_chunks_mut(PAIR_CHUNK)
+            .zip(wp.force.par_chunks_mut(PAIR_CHUNK))
+            .zip(wp.torque.par_chunks_mut(PAIR_CHUNK))
+            .zip(wp.normal.par_chunks_mut(PAIR_CHUNK))
+            .zip(wp.kn.par_chunks_mut(PAIR_CHUNK))
+            .enumerate()
+            .map(|(c, ((((shear, force), torque), normal), knv))| {
+                let mut slip = 0.0;
+                for l in 0..shear.len() {
+                    let k = c * PAIR_CHUNK + l;
+                    let i = particle[k] as usize;
+                    let w = &walls[wall[k] as usize];
+                    let (x, r) = (p.pos[i], p.radius[i]);
+                    let touch = if w.enabled { w.touch(x, r) } else { None };
+                    let Some(t) = touch.filter(|t| t.gap < 0.0) else {
+                        shear[l] = Vec3::ZERO;
+                        force[l] = Vec3::ZERO;
+                        torque[l] = Vec3::ZERO;
+                        normal[l] = 0.0;
+                        knv[l] = 0.0;
+                        continue;
+                    };
+                    let n = t.normal;
+                    let xc = x - n * (r + 0.5 * t.gap);
+                    let lever = xc - x;
+                    let vw = w.surface_velocity(n);
+                    let du = (p.vel[i] + p.angvel[i].cross(lever) - vw) * dt;
+                    let n_old = w
+                        .touch(x - (p.vel[i] - w.velocity) * dt, r)
+                        .map_or(n, |t| t.normal);
+                    let kin = Kinematics {
+                        n,
+                        n_old,
+                        gap: t.gap,
+                        du,
+                        dtheta: p.angvel[i] * dt,
+                        twist: 0.5 * p.angvel[i].dot(n) * dt,
+                    };
+                    let (kn, ks) = ball_wall_stiffness(r, &w.material);
+                    let lp = linear::LinearParams {
+                        kn,
+                        ks,
+                        fric: w.material.fric,
+                    };
+                    let lf = linear::update(&kin, &lp, &mut shear[l]);
+                    slip += lf.slip_energy;
+                    let f = lf.total(n);
+                    force[l] = f;
+                    torque[l] = lever.cross(f);
+                    normal[l] = lf.normal;
+                    knv[l] = kn;
+                }
+                slip
+            })
+            .collect();
+        for s in slip {
+            self.energy.slip += s;
+        }
+        for w in &mut self.walls {
+            w.force = Vec3::ZERO;
+            w.normal_force_sum = 0.0;
+            w.contact_count = 0;
+            w.stiffness_sum = 0.0;
+        }
+        let wp = &self.contacts.walls;
+        for k in 0..wp.len() {
+            if wp.kn[k] == 0.0 {
+                continue;
+            }
+            let w = &mut self.walls[wp.wall[k] as usize];
+            w.force -= wp.force[k];
+            w.normal_force_sum += wp.normal[k];
+            w.contact_count += 1;
+            w.stiffness_sum += wp.kn[k];
+        }
+    }
+
+    fn gather(&mut self) {
+        let c = &self.contacts;
+        let (start, adj) = (&c.adjacency_start, &c.adjacency);
+        let (pf, ti, tj) = (&c.pairs.force, &c.pairs.torque_i, &c.pairs.torque_j);
+        let p = &mut self.particles;
+        let work = |(ch, (force, torque)): (usize, (&mut [Vec3], &mut [Vec3]))| {
+            for l in 0..force.len() {
+                let i = ch * PARTICLE_CHUNK + l;
+                let mut f = Vec3::ZERO;
+                let mut t = Vec3::ZERO;
+                for &e in &adj[start[i] as usize..start[i + 1] as usize] {
+                    let k = (e >> 1) as usize;
+                    if e & 1 == 0 {
+                        f -= pf[k];
+                        t += ti[k];
+                    } else {
+                        f += pf[k];
+                        t += tj[k];
+                    }
+                }
+                force[l] = f;
+                torque[l] = t;
+            }
+        };
+        if p.force.len() <= PARTICLE_CHUNK {
+            p.force
+                .chunks_mut(PARTICLE_CHUNK)
+                .zip(p.torque.chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .for_each(work);
+        } else {
+            p.force
+                .par_chunks_mut(PARTICLE_CHUNK)
+                .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
+                .enumerate()
+                .for_each(work);
+        }
+        let wp = &c.walls;
+        for k in 0..wp.len() {
+            if wp.kn[k] != 0.0 {
+                let i = wp.particle[k] as usize;
+                p.force[i] += wp.force[k];
+                p.torque[i] += wp.torque[k];
+            }
+        }
+        for load in &self.loads {
+            let i = load.particle as usize;
+            p.force[i] += load.force;
+            p.torque[i] += load.torque;
+        }
+    }
+
+    /// Recompute the automatic time step (and scaled masses when density scaling is on).
+    pub fn refresh_timestep(&mut self) -> Result<(), EngineError> {
+        let (ktran, krot) = self.stiffness_sums();
+        let p = &mut self.particles;
+        match self.params.timestep {
+            TimeStepMode::Auto { safety } => {
+                let mut best = f64::INFINITY;
+                for i in 0..p.len() {
+                    if p.flags[i] & FLAG_FIXED_VELOCITY != 0 {
+                        continue;
+                    }
+                    let m = 1.0 / p.inv_mass[i];
+                    let inertia = 1.0 / p.inv_inertia[i];
+                    if ktran[i] > 0.0 {
+                        best = best.min((m / ktran[i]).sqrt());
+                    }
+                    if krot[i] > 0.0 {
+                        best = best.min((inertia / krot[i]).sqrt());
+                    }
+                }
+                if best.is_finite() {
+                    self.dt = safety * best;
+                } else if self.dt <= 0.0 {
+                    return Err(EngineError::InvalidParameter(
+                        "cannot choose an automatic time step: no particle has any stiffness"
+                            .into(),
+                    ));
+                }
+            }
+            TimeStepMode::Fixed(dt) => {
+                self.dt = dt;
+                if self.params.density_scaling {
+                    let f = DENSITY_SCALING_SAFETY;
+                    for i in 0..p.len() {
+                        let s = (dt / f) * (dt / f);
+                        p.inv_mass[i] = 1.0 / (ktran[i] * s).max(f64::MIN_POSITIVE);
+                        p.inv_inertia[i] = 1.0 / (krot[i] * s).max(f64::MIN_POSITIVE);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Per-particle translational and rotational stiffness sums (N/m, N·m/rad) of the current
+    /// contacts (physics.md §2.2). A particle without contacts gets the stiffness of one contact
+    /// with an equal particle of its own material, or with the stiffest wall, so that a contact
+    /// that forms within the next steps stays stable.
+    pub fn stiffness_sums(&self) -> (Vec<f64>, Vec<f64>) {
+        let p = &self.particles;
+        let c = &self.contacts;
+        let n = p.len();
+        let mut out = vec![(0.0f64, 0.0f64); n];
+        let wall_emod = self
+            .walls
+            .iter()
+            .filter(|w| w.enabled)
+            .map(|w| (w.material.emod, w.material.kratio))
+            .fold((0.0f64, 1.0f64), |acc, m| if m.0 > acc.0 { m } else { acc });
+        out.par_chunks_mut(PARTICLE_CHUNK)
+            .enumerate()
+            .for_each(|(ch, slots)| {
+                for (l, slot) in slots.iter_mut().enumerate() {
+                    let i = ch * PARTICLE_CHUNK + l;
+                    let mut kt = 0.0;
+                    let mut kr = 0.0;
+                    for &e in &c.adjacency
+                        [c.adjacency_start[i] as usize..c.adjacency_start[i + 1] as usize]
+                    {
+                        let k = (e >> 1) as usize;
+                        let (a, b) = (c.pairs.i[k] as usize, c.pairs.j[k] as usize);
+                        let d = p.pos[b] - p.pos[a];
+                        let dist = d.length();
+                        let gap = dist - (p.radius[a] + p.radius[b]);
+                        let lever = p.radius[i] + 0.5 * gap.min(0.0);
+                        match c.pairs.model[k] {
+                            PairModel::Linear | PairModel::ParallelBond => {
+                                if gap < 0.0 {
+                                    let pm = self.materials.pair(p.material[a], p.material[b]);
+                                    let (kn, ks) =
+                                        ball_ball_stiffness(p.radius[a], p.radius[b], pm);
+                                    kt += kn + ks;
+                                    kr += ks * lever * lever;
+                                }
+                                if c.pairs.model[k] == PairModel::ParallelBond {
+                                    let bp = &c.bonds[c.pairs.link[k] as usize].params;
+                                    let (ar, ir) = (bp.area(), bp.inertia());
+                                    kt += (bp.kn + bp.ks) * ar;
+                                    kr +=
+                                        bp.ks * ar * lever * lever + bp.kn * ir + bp.ks * 2.0 * ir;
+                                }
+                            }
+                            PairModel::SmoothJoint => {
+                                let j = &c.joints[c.pairs.link[k] as usize];
+                                if j.state.bonded || j.state.normal_elastic > 0.0 {
+                                    let ar = j.params.area();
+                                    let s = (j.params.kn + j.params.ks) * ar;
+                                    kt += s;
+                                    kr += s * lever * lever;
+                                }
+                            }
+                        }
+                    }
+                    *slot = (kt, kr);
+                }
+            });
+        let wp = &c.walls;
+        for k in 0..wp.len() {
+            let i = wp.particle[k] as usize;
+            let w = &self.walls[wp.wall[k] as usize];
+            if let Some(t) = w.touch(p.pos[i], p.radius[i])
+                && w.enabled
+                && t.gap < 0.0
+            {
+                let (kn, ks) = ball_wall_stiffness(p.radius[i], &w.material);
+                out[i].0 += kn + ks;
+                out[i].1 += ks * p.radius[i] * p.radius[i];
+            }
+        }
+        let mut ktran = Vec::with_capacity(n);
+        let mut krot = Vec::with_capacity(n);
+        for (i, &(kt, kr)) in out.iter().enumerate() {
+            let r = p.radius[i];
+            let (kt, kr) = if kt > 0.0 {
+                (kt, kr)
+            } else {
+                let pm = self.materials.pair(p.material[i], p.material[i]);
+                let (kn, ks) = ball_ball_stiffness(r, r, pm);
+                let mut fallback = (kn + ks, ks * r * r);
+                if wall_emod.0 > 0.0 {
+                    let kn_w = std::f64::consts::PI * wall_emod.0 * r;
+                    let ks_w = kn_w / wall_emod.1;
+                    if kn_w + ks_w > fallback.0 {
+                        fallback = (kn_w + ks_w, ks_w * r * r);
+                    }
+                }
+                fallback
+            };
+            ktran.push(kt);
+            krot.push(kr);
+        }
+        (ktran, krot)
+    }
+}
+
+/// Safety factor applied in density scaling (the fixed Δt is this fraction of each particle's
+/// scaled stability limit).
+pub const DENSITY_SCALING_SAFETY: f64 = 0.8;
+
+/// Cundall local damping force F_d,k = −α |F_k| sign(v_k) per component (physics.md §2.3).
+#[inline(always)]
+fn damping_force(f: Vec3, v: Vec3, alpha: f64) -> Vec3 {
+    #[inline(always)]
+    fn sgn(x: f64) -> f64 {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+    Vec3::new(
+        -alpha * f.x.abs() * sgn(v.x),
+        -alpha * f.y.abs() * sgn(v.y),
+        -alpha * f.z.abs() * sgn(v.z),
+    )
+}

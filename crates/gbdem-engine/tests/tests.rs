@@ -1,0 +1,3 @@
+//! The engine's integration tests: one binary (ripgrep style), one module per theme.
+
+mod suite;
