@@ -8,12 +8,13 @@
 //!   I/O crate serialises a [`World`] as a checkpoint.
 //! * Results are bitwise identical for any rayon thread count (see `ARCHITECTURE.md`).
 //!
-//! Module map: [`math`] vectors and rotations · [`particles`] sphere arrays · [`walls`] rigid
+//! Module map: [`control`] wall servos · [`math`] vectors and rotations · [`particles`] sphere arrays · [`walls`] rigid
 //! boundaries · [`materials`] linear contact properties · [`detection`] cell grid and
 //! neighbour list · [`interactions`] persistent contact state · [`models`] force laws ·
 //! [`params`] step constants · [`step`] the pipeline · [`world`] the state · [`energy`]
 //! bookkeeping · [`events`] crack events · [`error`] faults.
 
+pub mod control;
 pub mod detection;
 pub mod energy;
 pub mod error;
@@ -28,6 +29,7 @@ pub mod step;
 pub mod walls;
 pub mod world;
 
+pub use control::WallServo;
 pub use energy::{EnergyLedger, EnergyState};
 pub use error::EngineError;
 pub use events::{BondKind, BreakMode, CrackEvent};

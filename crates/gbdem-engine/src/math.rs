@@ -19,10 +19,17 @@ pub type Vec3 = glam::DVec3;
 pub fn rotate_between(v: Vec3, from: Vec3, to: Vec3) -> Vec3 {
     let a = from.cross(to);
     let c = from.dot(to);
-    if c <= -0.5 {
+    // 1/(1 + c) = 1/(2 − e) with e = 1 − c ≈ θ²/2; the series is exact to far below round-off
+    // for the small turns of one step, and the division is kept for larger ones.
+    let e = 1.0 - c;
+    let inv = if e < 1e-3 {
+        0.5 * (1.0 + e * (0.5 + e * (0.25 + e * 0.125)))
+    } else if c <= -0.5 {
         return v;
-    }
-    v * c + a.cross(v) + a * (a.dot(v) / (1.0 + c))
+    } else {
+        1.0 / (1.0 + c)
+    };
+    v * c + a.cross(v) + a * (a.dot(v) * inv)
 }
 
 /// Rotate `v`, which lies in the plane normal to the unit vector `n`, about `n` by `angle`
@@ -34,7 +41,12 @@ pub fn rotate_between(v: Vec3, from: Vec3, to: Vec3) -> Vec3 {
 pub fn twist_in_plane(v: Vec3, n: Vec3, angle: f64) -> Vec3 {
     let h = 0.5 * angle;
     let h2 = h * h;
-    let inv = 1.0 / (1.0 + h2);
+    // 1/(1 + h²) by its series for the small angles of one step (error h¹⁰), else exactly
+    let inv = if h2 < 1e-4 {
+        1.0 - h2 * (1.0 - h2 * (1.0 - h2 * (1.0 - h2)))
+    } else {
+        1.0 / (1.0 + h2)
+    };
     v * ((1.0 - h2) * inv) + n.cross(v) * (2.0 * h * inv)
 }
 

@@ -87,23 +87,26 @@ struct ChunkReport {
     events: Vec<CrackEvent>,
 }
 
-/// Geometry and relative motion of the pair (a, b).
+/// Geometry and relative motion of the pair (a, b), and the lever arms la, lb (m) from each
+/// centre to the contact point along the normal (the contact point is xa + la·n = xb − lb·n).
+///
+/// Because both lever arms are parallel to n, the spin terms reduce to one cross product:
+/// v_rel = (vb − va) − (la ωa + lb ωb) × n, and the torques of a force f on the two particles
+/// are −la (n × f) and −lb (n × f).
 #[inline(always)]
-fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> (Kinematics, Vec3) {
+fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> (Kinematics, f64, f64) {
     let (ra, rb) = (inp.radius[a], inp.radius[b]);
     let dist = dist2.sqrt();
-    let n = d / dist;
+    let n = d * (1.0 / dist);
     let gap = dist - (ra + rb);
-    let xa = inp.pos[a];
-    let xc = xa + n * (ra + 0.5 * gap);
-    let (va, vb) = (inp.vel[a], inp.vel[b]);
+    let la = ra + 0.5 * gap;
+    let lb = rb + 0.5 * gap;
+    let dv = inp.vel[b] - inp.vel[a];
     let (wa, wb) = (inp.angvel[a], inp.angvel[b]);
-    let ca = xc - xa;
-    let cb = xc - inp.pos[b];
     let dt = inp.increment_dt;
-    let du = ((vb + wb.cross(cb)) - (va + wa.cross(ca))) * dt;
-    let d_old = d - (vb - va) * dt;
-    let n_old = d_old / d_old.length();
+    let du = (dv - (wa * la + wb * lb).cross(n)) * dt;
+    let d_old = d - dv * dt;
+    let n_old = d_old * (1.0 / d_old.length());
     let kin = Kinematics {
         n,
         n_old,
@@ -112,7 +115,7 @@ fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> 
         dtheta: (wb - wa) * dt,
         twist: 0.5 * (wa + wb).dot(n) * dt,
     };
-    (kin, xc)
+    (kin, la, lb)
 }
 
 fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
@@ -132,7 +135,7 @@ fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
             c.torque_j[local] = Vec3::ZERO;
             continue;
         }
-        let (kin, xc) = pair_kinematics(inp, a, b, d, dist2);
+        let (kin, la, lb) = pair_kinematics(inp, a, b, d, dist2);
         let n = kin.n;
         let mut f: Vec3;
         let mut moment = Vec3::ZERO;
@@ -175,7 +178,7 @@ fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
                             rep.events.push(CrackEvent {
                                 step: inp.step,
                                 time: inp.time,
-                                position: xc,
+                                position: inp.pos[a] + n * la,
                                 normal: n,
                                 radius: bond.params.radius,
                                 area: bond.params.area(),
@@ -206,7 +209,7 @@ fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
                     rep.events.push(CrackEvent {
                         step: inp.step,
                         time: inp.time,
-                        position: xc,
+                        position: inp.pos[a] + n * la,
                         normal: joint.state.normal,
                         radius: joint.params.radius,
                         area: joint.params.area(),
@@ -223,11 +226,10 @@ fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
                 }
             }
         }
-        let ca = xc - inp.pos[a];
-        let cb = xc - inp.pos[b];
+        let w = n.cross(f);
         c.force[local] = f;
-        c.torque_i[local] = ca.cross(-f) - moment;
-        c.torque_j[local] = cb.cross(f) + moment;
+        c.torque_i[local] = -(w * la) - moment;
+        c.torque_j[local] = -(w * lb) + moment;
     }
     rep
 }
@@ -344,16 +346,21 @@ impl World {
                 pos[l] += vel[l] * dt;
                 let d2 = (pos[l] - reference[i]).length_squared();
                 rep.max_disp2 = rep.max_disp2.max(d2);
-                if rep.bad.is_none() {
-                    if !pos[l].is_finite() {
-                        rep.bad = Some((i, "position"));
-                    } else if !vel[l].is_finite() {
-                        rep.bad = Some((i, "velocity"));
-                    } else if !angvel[l].is_finite() {
-                        rep.bad = Some((i, "angular velocity"));
-                    } else if !domain.contains(pos[l]) {
-                        rep.bad = Some((i, "domain"));
-                    }
+                // NaN fails every comparison, so the box test also catches a non-finite
+                // position or velocity; the spin is checked on its own
+                if rep.bad.is_none() && !(domain.contains(pos[l]) && angvel[l].is_finite()) {
+                    rep.bad = Some((
+                        i,
+                        if !vel[l].is_finite() {
+                            "velocity"
+                        } else if !angvel[l].is_finite() {
+                            "angular velocity"
+                        } else if !pos[l].is_finite() {
+                            "position"
+                        } else {
+                            "domain"
+                        },
+                    ));
                 }
             }
             rep
@@ -555,9 +562,12 @@ impl World {
                     let lever = xc - x;
                     let vw = w.surface_velocity(n);
                     let du = (p.vel[i] + p.angvel[i].cross(lever) - vw) * dt;
-                    let n_old = w
-                        .touch(x - (p.vel[i] - w.velocity) * dt, r)
-                        .map_or(n, |t| t.normal);
+                    let n_old = match w.shape {
+                        crate::walls::WallShape::Plane { .. } => n,
+                        _ => w
+                            .touch(x - (p.vel[i] - w.velocity) * dt, r)
+                            .map_or(n, |t| t.normal),
+                    };
                     let kin = Kinematics {
                         n,
                         n_old,

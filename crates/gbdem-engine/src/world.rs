@@ -451,6 +451,65 @@ impl World {
         }
     }
 
+    /// Number of active contacts of every particle (touching or bonded ball–ball pairs, closed or
+    /// bonded joints, touching walls) in the last force pass.
+    pub fn contact_counts(&self) -> Vec<u32> {
+        let p = &self.particles;
+        let c = &self.contacts;
+        let mut counts = vec![0u32; p.len()];
+        for k in 0..c.pairs.len() {
+            let (a, b) = (c.pairs.i[k] as usize, c.pairs.j[k] as usize);
+            let active = match c.pairs.model[k] {
+                PairModel::ParallelBond => true,
+                PairModel::SmoothJoint => {
+                    let j = &c.joints[c.pairs.link[k] as usize];
+                    j.state.bonded || j.state.normal_elastic > 0.0
+                }
+                PairModel::Linear => {
+                    let r = p.radius[a] + p.radius[b];
+                    (p.pos[b] - p.pos[a]).length_squared() < r * r
+                }
+            };
+            if active {
+                counts[a] += 1;
+                counts[b] += 1;
+            }
+        }
+        for k in 0..c.walls.len() {
+            if c.walls.kn[k] > 0.0 {
+                counts[c.walls.particle[k] as usize] += 1;
+            }
+        }
+        counts
+    }
+
+    /// Mechanical ratio: mean magnitude of the unbalanced force on the free particles over the
+    /// mean magnitude of the ball–ball contact forces (dimensionless; PFC's equilibrium
+    /// measure). Returns 0 when there is no contact force.
+    pub fn mechanical_ratio(&self) -> f64 {
+        let p = &self.particles;
+        let g = self.params.gravity;
+        let (mut unbalanced, mut free) = (0.0, 0usize);
+        for i in 0..p.len() {
+            if p.flags[i] & FLAG_FIXED_VELOCITY == 0 {
+                unbalanced += (p.force[i] + g * p.mass[i]).length();
+                free += 1;
+            }
+        }
+        let (mut contact, mut n) = (0.0, 0usize);
+        for f in &self.contacts.pairs.force {
+            let m = f.length();
+            if m > 0.0 {
+                contact += m;
+                n += 1;
+            }
+        }
+        if n == 0 || free == 0 || contact == 0.0 {
+            return 0.0;
+        }
+        (unbalanced / free as f64) / (contact / n as f64)
+    }
+
     /// Total force on particle `i` from its ball–ball contacts in the last pass (N).
     pub fn contact_force_sum(&self, i: usize) -> Vec3 {
         let c = &self.contacts;

@@ -1,3 +1,15 @@
-//! placeholder
+//! # gbdem-specimen
+//!
+//! Specimen genesis for gbdem: vessels, packings in the PFC material-genesis style, the
+//! Laguerre mineral-grain structure, and the assignment of parallel bonds (inside grains) and
+//! smooth joints (on grain boundaries). SI units throughout; no printing, no file I/O.
 
+pub mod bench;
+pub mod error;
 pub mod grains;
+pub mod packing;
+pub mod vessel;
+
+pub use error::SpecimenError;
+pub use packing::{PackingParams, PackingReport, SizeDistribution, make_packing};
+pub use vessel::Vessel;
