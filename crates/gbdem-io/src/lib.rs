@@ -1,1 +1,27 @@
-//! placeholder
+//! Input and output for gbdem: checkpoints, CSV tables, ParaView VTK files and PNG figures.
+//!
+//! This crate is the user-facing edge of gbdem and does not depend on the engine. Every function
+//! takes plain data (slices of `[f64; 3]`, `f64`, `i32`, strings) in the units its documentation
+//! names (usually mm, MPa, s); callers convert from engine units before calling.
+//!
+//! - [`atomic`]: crash-safe file writes (temporary file, sync, rename), used by every writer here.
+//! - [`checkpoint`]: versioned, checksummed binary container for any serde payload.
+//! - [`vtk`]: ParaView files: `.vtu` point clouds, `.vtp` discs, `.pvd` time collections.
+//! - [`table`]: CSV writing and two-column numeric CSV reading (lab curves).
+//! - [`plot`]: PNG figures (line, dual-axis, stress–strain, Hudson, stereonet, sections, sweeps).
+//!
+//! All errors are [`IoError`], whose message always names the file concerned.
+
+#![warn(missing_docs)]
+
+pub mod atomic;
+pub mod checkpoint;
+pub mod error;
+pub mod plot;
+pub mod table;
+pub mod vtk;
+
+#[cfg(test)]
+mod testutil;
+
+pub use error::IoError;

@@ -6,6 +6,7 @@
 
 pub mod bench;
 pub mod error;
+pub mod gbm;
 pub mod grains;
 pub mod packing;
 pub mod vessel;

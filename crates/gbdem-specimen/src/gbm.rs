@@ -1,0 +1,408 @@
+//! The grain-based model (GBM): cut a packing into mineral grains and cement it
+//! (physics.md §7 steps 4–5, §15).
+//!
+//! * Each particle takes the grain of the Laguerre cell that holds its centre
+//!   ([`crate::grains`]), and with it the grain's mineral: its density and its linear contact
+//!   material (material slot = mineral index).
+//! * Every contact with gap ≤ the installation gap gets cemented:
+//!   * both particles in one grain → a parallel bond with that mineral's bond parameters;
+//!   * particles in two grains → a smooth joint with the interface parameters, its normal the
+//!     Laguerre facet normal from particle 1's grain to particle 2's ([`JointNormal::Facet`]),
+//!     or, with [`BoundaryModel::ParallelBond`], a parallel bond with the interface parameters.
+//! * Optional scatter multiplies each bond's strengths (and optionally stiffnesses) by a
+//!   per-contact factor with mean 1 (Weibull or normal), drawn from the world's RNG in pair
+//!   order, so it is reproducible and independent of the thread count.
+
+use gbdem_engine::models::parallel_bond::BondParams;
+use gbdem_engine::models::smooth_joint::JointParams;
+use gbdem_engine::{BondSpec, LinearMaterial, MaterialTable, Vec3, World};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::SpecimenError;
+use crate::grains::{
+    GrainConfig, GrainRegion, GrainSizing, GrainStats, GrainStructure, MineralSpec, Tessellation,
+    build_grains,
+};
+use crate::vessel::Vessel;
+
+/// Parallel-bond parameters in PFC 5+ form (SI).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BondModel {
+    /// Bond modulus Ē* (Pa); k̄n = Ē*/(R1 + R2).
+    pub emod: f64,
+    /// Bond stiffness ratio κ̄*.
+    pub kratio: f64,
+    /// Radius multiplier λ̄.
+    pub rmul: f64,
+    /// Moment-contribution factor β̄.
+    pub mcf: f64,
+    /// Tensile strength σ̄c (Pa).
+    pub ten: f64,
+    /// Cohesion c̄ (Pa).
+    pub coh: f64,
+    /// Friction angle φ̄ (degrees).
+    pub fa_deg: f64,
+}
+
+impl BondModel {
+    /// Bond parameters for particles of radii r1, r2 (m), with strength factor `s` and
+    /// stiffness factor `k`.
+    pub fn params(&self, r1: f64, r2: f64, s: f64, k: f64) -> BondParams {
+        let mut p = BondParams::from_deformability(
+            self.emod, self.kratio, self.rmul, r1, r2, self.ten, self.coh, self.fa_deg, self.mcf,
+        );
+        p.ten *= s;
+        p.coh *= s;
+        p.kn *= k;
+        p.ks *= k;
+        p
+    }
+}
+
+/// One mineral of the model (SI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MineralModel {
+    /// Name (e.g. "quartz").
+    pub name: String,
+    /// Volume fraction (0–1).
+    pub fraction: f64,
+    /// Mean crystal (grain) diameter (m).
+    pub crystal_size: f64,
+    /// Half-range of the crystal diameter (m): diameters are uniform in mean ± half-range.
+    pub crystal_size_half_range: f64,
+    /// Particle density (kg/m³).
+    pub density: f64,
+    /// Linear contact material (E* Pa, κ*, μ).
+    pub linear: LinearMaterial,
+    /// Parallel bonds inside grains of this mineral.
+    pub bond: BondModel,
+}
+
+/// How the stiffness of a smooth joint follows from the interface moduli.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointStiffnessRule {
+    /// sj_kn = (E* + Ē*)/(R1 + R2): the joint stands in for both the linear spring and the bond
+    /// it replaces, keeping the intra/inter stiffness contrast of the table (default).
+    SumOfModuli,
+    /// sj_kn = Ē*/(R1 + R2), the same length rule as pb_kn.
+    BondModulus,
+}
+
+/// Where the smooth-joint normal comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointNormal {
+    /// The Laguerre facet between the two grains (physics.md §5.6, recommended).
+    Facet,
+    /// The contact normal at installation.
+    Contact,
+}
+
+/// What cements contacts across grain boundaries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryModel {
+    /// Smooth joints with the interface parameters (default).
+    SmoothJoint,
+    /// Parallel bonds with the interface parameters (the other reading of the paper's table).
+    ParallelBond,
+}
+
+/// Grain-boundary (inter-grain) parameters (SI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InterfaceModel {
+    /// Model at grain boundaries.
+    pub boundary: BoundaryModel,
+    /// Linear material of contacts between grains (E*, κ*, μ); used by the parallel-bond
+    /// option and by contacts that form between grains during a test.
+    pub linear: LinearMaterial,
+    /// Bond (or joint) modulus, ratio and strengths.
+    pub bond: BondModel,
+    /// Friction coefficient of an unbonded smooth joint.
+    pub joint_fric: f64,
+    /// Dilation angle ψ of smooth joints (degrees).
+    pub joint_dilation_deg: f64,
+    /// Joint stiffness rule.
+    pub joint_stiffness: JointStiffnessRule,
+    /// Joint normal.
+    pub joint_normal: JointNormal,
+}
+
+/// Per-contact strength scatter.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scatter {
+    /// Every bond gets the nominal strengths.
+    None,
+    /// Weibull factors with modulus `m`, scaled to mean 1.
+    Weibull {
+        /// Weibull modulus (shape); large means little scatter.
+        modulus: f64,
+    },
+    /// Normal factors 1 + cov·N(0,1), truncated at 0.05.
+    Normal {
+        /// Coefficient of variation.
+        cov: f64,
+    },
+}
+
+/// Settings of the grain structure.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GrainSettings {
+    /// Crystal-size driven or a given grain count.
+    pub sizing: GrainSizing,
+    /// Laguerre (weights from crystal sizes) or plain Voronoi.
+    pub tessellation: Tessellation,
+}
+
+/// The full grain-based model (SI units).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GbmModel {
+    /// Minerals (index = mineral id = material slot).
+    pub minerals: Vec<MineralModel>,
+    /// Grain-boundary parameters.
+    pub interface: InterfaceModel,
+    /// Grain structure settings.
+    pub grains: GrainSettings,
+    /// Contacts with gap ≤ this are cemented (m).
+    pub install_gap: f64,
+    /// Strength scatter.
+    pub scatter: Scatter,
+    /// Whether scatter also multiplies the bond stiffnesses.
+    pub scatter_stiffness: bool,
+}
+
+/// What the assembly produced.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GbmReport {
+    /// Grain statistics (counts, achieved fractions, sizes per mineral).
+    pub grains: GrainStats,
+    /// Parallel bonds installed inside grains.
+    pub intra_bonds: usize,
+    /// Smooth joints (or interface parallel bonds) installed on grain boundaries.
+    pub boundary_bonds: usize,
+    /// Parallel bonds in total.
+    pub parallel_bonds: usize,
+    /// Smooth joints in total.
+    pub smooth_joints: usize,
+}
+
+/// Grain and mineral of every particle, kept with a specimen for crack classification.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GrainMap {
+    /// Grain of each particle.
+    pub particle_grain: Vec<u32>,
+    /// Mineral of each grain.
+    pub grain_mineral: Vec<u8>,
+    /// Mineral names (index = mineral id).
+    pub mineral_names: Vec<String>,
+}
+
+/// Mean-one strength factor.
+fn scatter_factor(s: &Scatter, rng: &mut ChaCha8Rng) -> f64 {
+    match *s {
+        Scatter::None => 1.0,
+        Scatter::Weibull { modulus } => {
+            let u: f64 = rng.random();
+            let w = (-(1.0 - u).ln()).powf(1.0 / modulus);
+            w / gamma(1.0 + 1.0 / modulus)
+        }
+        Scatter::Normal { cov } => {
+            // Box–Muller from two uniforms, so the draw count per contact is fixed
+            let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+            let u2: f64 = rng.random();
+            let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+            (1.0 + cov * z).max(0.05)
+        }
+    }
+}
+
+/// Γ(x) for x > 0 (Lanczos, g = 7, about 15 digits).
+pub fn gamma(x: f64) -> f64 {
+    const G: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x));
+    }
+    let x = x - 1.0;
+    let mut a = G[0];
+    let t = x + 7.5;
+    for (i, g) in G.iter().enumerate().skip(1) {
+        a += g / (x + i as f64);
+    }
+    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+}
+
+impl GbmModel {
+    /// Check the model; errors name the material-file key.
+    pub fn validate(&self) -> Result<(), SpecimenError> {
+        if self.minerals.is_empty() {
+            return Err(SpecimenError::invalid("minerals", "at least one mineral is needed"));
+        }
+        let sum: f64 = self.minerals.iter().map(|m| m.fraction).sum();
+        if (sum - 1.0).abs() > 1e-3 {
+            return Err(SpecimenError::invalid(
+                "minerals",
+                format!("the mineral fractions must sum to 1 (±0.001), they sum to {sum:.4}"),
+            ));
+        }
+        for m in &self.minerals {
+            let key = |k: &str| format!("minerals.{}.{k}", m.name);
+            let positive = [
+                ("fraction", m.fraction),
+                ("crystal_size_mm", m.crystal_size),
+                ("density_kg_m3", m.density),
+                ("emod_gpa", m.linear.emod),
+                ("kratio", m.linear.kratio),
+                ("pb_emod_gpa", m.bond.emod),
+                ("pb_kratio", m.bond.kratio),
+                ("pb_rmul", m.bond.rmul),
+            ];
+            for (k, v) in positive {
+                if v.is_nan() || v <= 0.0 {
+                    return Err(SpecimenError::invalid(&key(k), format!("must be > 0, got {v}")));
+                }
+            }
+            if m.crystal_size_half_range < 0.0 {
+                return Err(SpecimenError::invalid(&key("crystal_size_half_range_mm"), "must be ≥ 0"));
+            }
+        }
+        let i = &self.interface;
+        for (k, v) in [("interface.emod_gpa", i.linear.emod), ("interface.pb_emod_gpa", i.bond.emod), ("interface.kratio", i.linear.kratio), ("interface.pb_kratio", i.bond.kratio)] {
+            if v.is_nan() || v <= 0.0 {
+                return Err(SpecimenError::invalid(k, format!("must be > 0, got {v}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn joint_params(&self, r1: f64, r2: f64, s: f64, k: f64) -> JointParams {
+        let i = &self.interface;
+        let modulus = match i.joint_stiffness {
+            JointStiffnessRule::SumOfModuli => i.linear.emod + i.bond.emod,
+            JointStiffnessRule::BondModulus => i.bond.emod,
+        };
+        let kn = modulus / (r1 + r2) * k;
+        JointParams {
+            kn,
+            ks: kn / i.bond.kratio,
+            radius: i.bond.rmul * r1.min(r2),
+            ten: i.bond.ten * s,
+            coh: i.bond.coh * s,
+            tan_fa: i.bond.fa_deg.to_radians().tan(),
+            fric: i.joint_fric,
+            tan_da: i.joint_dilation_deg.to_radians().tan(),
+        }
+    }
+}
+
+/// Cut the packing in `world` (made in `vessel`) into grains and cement it with `model`.
+pub fn assemble(world: &mut World, vessel: &Vessel, model: &GbmModel, seed: u64) -> Result<(GbmReport, GrainMap), SpecimenError> {
+    model.validate()?;
+    let minerals: Vec<MineralSpec> = model
+        .minerals
+        .iter()
+        .map(|m| MineralSpec::new(m.name.clone(), m.fraction, m.crystal_size, m.crystal_size_half_range))
+        .collect();
+    let mut config = GrainConfig::new(minerals, model.grains.sizing);
+    config.tessellation = model.grains.tessellation;
+    let b = vessel.bounds();
+    let region = GrainRegion::new(b.min, b.max);
+    let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed ^ 0x6772_6169_6e73);
+    let structure: GrainStructure = build_grains(&world.particles.pos, &world.particles.radius, &region, &config, &mut rng)?;
+
+    // materials: one slot per mineral, then the interface slot
+    let mut mats: Vec<LinearMaterial> = model.minerals.iter().map(|m| m.linear).collect();
+    mats.push(model.interface.linear);
+    world.materials = MaterialTable::new(mats);
+    let p = &mut world.particles;
+    for i in 0..p.len() {
+        let g = structure.particle_grain[i];
+        let m = structure.grain_mineral[g as usize];
+        p.grain[i] = g;
+        p.mineral[i] = m;
+        p.material[i] = m as u16;
+        p.density[i] = model.minerals[m as usize].density;
+        p.refresh_mass(i);
+    }
+    world.invalidate();
+    world.prepare()?;
+
+    let grains = structure.particle_grain.clone();
+    let grain_mineral = structure.grain_mineral.clone();
+    let radius = world.particles.radius.clone();
+    let (mut intra, mut boundary) = (0usize, 0usize);
+    let mut error = None;
+    let report = world.install_bonds(model.install_gap, |c, rng| {
+        let (i, j) = (c.i as usize, c.j as usize);
+        let s = scatter_factor(&model.scatter, rng);
+        let k = if model.scatter_stiffness { s } else { 1.0 };
+        let (r1, r2) = (radius[i], radius[j]);
+        let (gi, gj) = (grains[i], grains[j]);
+        if gi == gj {
+            intra += 1;
+            let m = &model.minerals[grain_mineral[gi as usize] as usize];
+            return Some(BondSpec::Parallel(m.bond.params(r1, r2, s, k)));
+        }
+        boundary += 1;
+        match model.interface.boundary {
+            BoundaryModel::ParallelBond => Some(BondSpec::Parallel(model.interface.bond.params(r1, r2, s, k))),
+            BoundaryModel::SmoothJoint => {
+                let normal = match model.interface.joint_normal {
+                    JointNormal::Contact => c.normal,
+                    JointNormal::Facet => match structure.boundary_normal(gi, gj) {
+                        Ok(n) => n,
+                        Err(e) => {
+                            error.get_or_insert(e);
+                            c.normal
+                        }
+                    },
+                };
+                Some(BondSpec::Joint { params: model.joint_params(r1, r2, s, k), normal, bonded: true })
+            }
+        }
+    })?;
+    if let Some(e) = error {
+        return Err(e.into());
+    }
+    let _ = Vec3::ZERO;
+    Ok((
+        GbmReport {
+            grains: structure.stats.clone(),
+            intra_bonds: intra,
+            boundary_bonds: boundary,
+            parallel_bonds: report.parallel_bonds,
+            smooth_joints: report.smooth_joints,
+        },
+        GrainMap {
+            particle_grain: structure.particle_grain,
+            grain_mineral: structure.grain_mineral,
+            mineral_names: structure.mineral_names,
+        },
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::gamma;
+
+    #[test]
+    fn gamma_matches_known_values() {
+        assert!((gamma(1.0) - 1.0).abs() < 1e-13);
+        assert!((gamma(5.0) - 24.0).abs() < 1e-11);
+        assert!((gamma(0.5) - std::f64::consts::PI.sqrt()).abs() < 1e-13);
+        assert!((gamma(1.5) - 0.5 * std::f64::consts::PI.sqrt()).abs() < 1e-13);
+    }
+}
