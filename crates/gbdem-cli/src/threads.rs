@@ -1,7 +1,10 @@
 //! The rayon pool of a run, sized by `--threads`.
 
 /// Run `f` inside a rayon pool of `threads` threads (all cores when `None`).
-pub fn with_pool<T>(threads: Option<usize>, f: impl FnOnce() -> anyhow::Result<T> + Send) -> anyhow::Result<T>
+pub fn with_pool<T>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> anyhow::Result<T> + Send,
+) -> anyhow::Result<T>
 where
     T: Send,
 {

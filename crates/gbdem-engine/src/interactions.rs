@@ -9,8 +9,12 @@
 //!   key, so a contiguous range of pairs maps to a contiguous range of bonds; the force pass
 //!   splits both at the same keys and runs the pieces in parallel without sharing.
 //! * `walls`: ball–wall pairs sorted by (particle, wall).
-//! * `adjacency`: CSR list of the pair slots of each particle in pair order, for the
-//!   fixed-order gather of forces.
+//! * an index rebuilt with the list: `row_start` (the pairs whose i is p are contiguous),
+//!   `col_start`/`col` (the pairs whose j is p), `wall_start` (the wall pairs of p) and
+//!   `chunk_rows` (the particle rows of each force-pass work item, about 1024 pairs each).
+//!   The force pass sums the i-side forces of each row into `row_force`/`row_torque`; the
+//!   gather adds the j-side slots in pair order. Both orders are fixed, so sums are exact
+//!   repeats for any thread count.
 //!
 //! A rebuild merges the new candidate pairs with the old list: state carries over for pairs in
 //! both; pairs that left the neighbour range are dropped unless they hold an intact bond or a
@@ -82,9 +86,8 @@ pub struct PairSet {
     pub shear: Vec<Vec3>,
     /// Output slot: total force on particle j (N); particle i gets the opposite.
     pub force: Vec<Vec3>,
-    /// Output slot: torque on particle i (N·m).
-    pub torque_i: Vec<Vec3>,
-    /// Output slot: torque on particle j (N·m).
+    /// Output slot: torque on particle j (N·m). (The torque on i is summed per row in
+    /// [`Interactions::row_torque`].)
     pub torque_j: Vec<Vec3>,
 }
 
@@ -111,7 +114,6 @@ impl PairSet {
         self.link.push(other.link[k]);
         self.shear.push(other.shear[k]);
         self.force.push(other.force[k]);
-        self.torque_i.push(other.torque_i[k]);
         self.torque_j.push(other.torque_j[k]);
     }
 
@@ -122,7 +124,6 @@ impl PairSet {
         self.link.push(NO_LINK);
         self.shear.push(Vec3::ZERO);
         self.force.push(Vec3::ZERO);
-        self.torque_i.push(Vec3::ZERO);
         self.torque_j.push(Vec3::ZERO);
     }
 }
@@ -169,10 +170,20 @@ pub struct Interactions {
     pub joints: Vec<SmoothJoint>,
     /// Ball–wall pairs.
     pub walls: WallPairSet,
-    /// CSR start of each particle's entries in `adjacency` (length = particles + 1).
-    pub adjacency_start: Vec<u32>,
-    /// Entries `pair << 1 | side`, side 0 when the particle is the pair's i, 1 when it is j.
-    pub adjacency: Vec<u32>,
+    /// Pairs whose i is particle p: `row_start[p]..row_start[p + 1]` (length particles + 1).
+    pub row_start: Vec<u32>,
+    /// Entries of particle p in `col`: `col_start[p]..col_start[p + 1]`.
+    pub col_start: Vec<u32>,
+    /// Pair indices whose j is the particle, ascending per particle.
+    pub col: Vec<u32>,
+    /// Wall pairs of particle p: `wall_start[p]..wall_start[p + 1]`.
+    pub wall_start: Vec<u32>,
+    /// First particle row of each force-pass work item, then the particle count.
+    pub chunk_rows: Vec<u32>,
+    /// Per particle: sum over its i-side pairs of the force on j from the last force pass (N).
+    pub row_force: Vec<Vec3>,
+    /// Per particle: sum over its i-side pairs of the torque on i from the last force pass (N·m).
+    pub row_torque: Vec<Vec3>,
     /// Positions at the last rebuild (m), for the rebuild trigger.
     pub reference_pos: Vec<Vec3>,
     /// Number of parallel bonds installed so far (for damage ratios).
@@ -248,27 +259,62 @@ impl Interactions {
         self.walls = new;
     }
 
-    /// Rebuild the CSR adjacency of the pairs for `n` particles.
-    pub(crate) fn rebuild_adjacency(&mut self, n: usize) {
-        let mut start = vec![0u32; n + 1];
-        for k in 0..self.pairs.len() {
-            start[self.pairs.i[k] as usize + 1] += 1;
-            start[self.pairs.j[k] as usize + 1] += 1;
+    /// Rebuild the row, column, wall and chunk index for `n` particles.
+    pub(crate) fn rebuild_index(&mut self, n: usize) {
+        let pairs = &self.pairs;
+        let mut row_start = vec![0u32; n + 1];
+        let mut col_start = vec![0u32; n + 1];
+        for k in 0..pairs.len() {
+            row_start[pairs.i[k] as usize + 1] += 1;
+            col_start[pairs.j[k] as usize + 1] += 1;
         }
         for p in 1..=n {
-            start[p] += start[p - 1];
+            row_start[p] += row_start[p - 1];
+            col_start[p] += col_start[p - 1];
         }
-        let mut fill = start.clone();
-        let mut adj = vec![0u32; 2 * self.pairs.len()];
-        for k in 0..self.pairs.len() {
-            let (i, j) = (self.pairs.i[k] as usize, self.pairs.j[k] as usize);
-            adj[fill[i] as usize] = (k as u32) << 1;
-            fill[i] += 1;
-            adj[fill[j] as usize] = ((k as u32) << 1) | 1;
+        let mut fill = col_start.clone();
+        let mut col = vec![0u32; pairs.len()];
+        for k in 0..pairs.len() {
+            let j = pairs.j[k] as usize;
+            col[fill[j] as usize] = k as u32;
             fill[j] += 1;
         }
-        self.adjacency_start = start;
-        self.adjacency = adj;
+        let mut wall_start = vec![0u32; n + 1];
+        for &p in &self.walls.particle {
+            wall_start[p as usize + 1] += 1;
+        }
+        for p in 1..=n {
+            wall_start[p] += wall_start[p - 1];
+        }
+        let mut chunk_rows = vec![0u32];
+        let mut acc = 0u32;
+        for p in 0..n {
+            acc += row_start[p + 1] - row_start[p];
+            if acc >= crate::step::PAIR_CHUNK as u32 && p + 1 < n {
+                chunk_rows.push(p as u32 + 1);
+                acc = 0;
+            }
+        }
+        chunk_rows.push(n as u32);
+        self.row_start = row_start;
+        self.col_start = col_start;
+        self.col = col;
+        self.wall_start = wall_start;
+        self.chunk_rows = chunk_rows;
+        self.row_force.resize(n, Vec3::ZERO);
+        self.row_torque.resize(n, Vec3::ZERO);
+    }
+
+    /// Visit the pairs of particle `p`: `(pair index, other particle, p is the pair's i)`, first
+    /// the pairs where p is i, then those where p is j, each in pair order.
+    #[inline]
+    pub fn for_each_pair_index(&self, p: usize, mut f: impl FnMut(usize, usize, bool)) {
+        for k in self.row_start[p] as usize..self.row_start[p + 1] as usize {
+            f(k, self.pairs.j[k] as usize, true);
+        }
+        for &k in &self.col[self.col_start[p] as usize..self.col_start[p + 1] as usize] {
+            f(k as usize, self.pairs.i[k as usize] as usize, false);
+        }
     }
 
     /// Index of the pair (i, j) (either order), if it is in the list.

@@ -25,6 +25,7 @@ pub mod math;
 pub mod models;
 pub mod params;
 pub mod particles;
+pub mod profile;
 pub mod step;
 pub mod walls;
 pub mod world;

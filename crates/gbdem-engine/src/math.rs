@@ -32,6 +32,93 @@ pub fn rotate_between(v: Vec3, from: Vec3, to: Vec3) -> Vec3 {
     v * c + a.cross(v) + a * (a.dot(v) * inv)
 }
 
+/// The rotation of a contact plane during one step: the minimal rotation taking the previous
+/// unit normal onto the current one, stored as `axis = n_old × n` (length sin θ), `cos = cos θ`
+/// and `1/(1 + cos θ)`, so that rotating a vector costs no division
+/// (Rodrigues: `R v = cos θ v + axis × v + axis (axis·v)/(1 + cos θ)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tilt {
+    /// n_old × n.
+    pub axis: Vec3,
+    /// n_old · n.
+    pub cos: f64,
+    /// 1/(1 + n_old · n).
+    pub inv_one_plus_cos: f64,
+}
+
+impl Tilt {
+    /// No rotation.
+    pub const NONE: Tilt = Tilt {
+        axis: Vec3::ZERO,
+        cos: 1.0,
+        inv_one_plus_cos: 0.5,
+    };
+
+    /// The tilt between two unit vectors. 1/(1 + cos θ) = 1/(2 − e) with e = 1 − cos θ is
+    /// taken from its series for the small turns of one step (error below 1e-12·e, on a term
+    /// that is itself of order θ²), and exactly otherwise.
+    #[inline(always)]
+    pub fn between(from: Vec3, to: Vec3) -> Self {
+        let c = from.dot(to);
+        let e = 1.0 - c;
+        let inv_one_plus_cos = if e < 1e-3 {
+            0.5 * (1.0 + e * (0.5 + e * (0.25 + e * 0.125)))
+        } else if c > -0.5 {
+            1.0 / (1.0 + c)
+        } else {
+            0.0
+        };
+        Tilt {
+            axis: from.cross(to),
+            cos: c,
+            inv_one_plus_cos,
+        }
+    }
+
+    /// The tilt of a branch vector that now has unit direction `n` and length `dist` (m) and
+    /// changed by `delta` (m) during the step, i.e. from d − delta to d.
+    ///
+    /// With q = n × delta and s = dist − delta·n, the old branch vector has length
+    /// √(s² + |q|²), so axis = q/|d_old| and cos = s/|d_old|. For the small turns of one
+    /// step (|q|²/s² < 1e-6) the square root and the second division are replaced by series
+    /// whose error is below 1e-18 relative; larger turns are computed exactly.
+    #[inline(always)]
+    pub fn from_step(n: Vec3, dist: f64, delta: Vec3) -> Self {
+        let q = n.cross(delta);
+        let s = dist - delta.dot(n);
+        let q2 = q.length_squared();
+        let inv_s = 1.0 / s;
+        let x = q2 * inv_s * inv_s;
+        if x < 1e-6 && s > 0.0 {
+            // 1/√(1+x) and 1 − 1/√(1+x) by their series
+            let inv_len = inv_s * (1.0 - x * (0.5 - x * (0.375 - x * 0.3125)));
+            let e = x * (0.5 - x * (0.375 - x * 0.3125));
+            Tilt {
+                axis: q * inv_len,
+                cos: 1.0 - e,
+                inv_one_plus_cos: 0.5 * (1.0 + e * (0.5 + e * 0.25)),
+            }
+        } else {
+            let len = (s * s + q2).sqrt();
+            if len == 0.0 {
+                return Tilt::NONE;
+            }
+            let c = s / len;
+            Tilt {
+                axis: q / len,
+                cos: c,
+                inv_one_plus_cos: if c > -0.5 { 1.0 / (1.0 + c) } else { 0.0 },
+            }
+        }
+    }
+
+    /// Rotate `v` by the tilt.
+    #[inline(always)]
+    pub fn rotate(&self, v: Vec3) -> Vec3 {
+        v * self.cos + self.axis.cross(v) + self.axis * (self.axis.dot(v) * self.inv_one_plus_cos)
+    }
+}
+
 /// Rotate `v`, which lies in the plane normal to the unit vector `n`, about `n` by `angle`
 /// radians, using the Cayley (rational) form so that the magnitude is preserved exactly.
 ///
@@ -41,6 +128,10 @@ pub fn rotate_between(v: Vec3, from: Vec3, to: Vec3) -> Vec3 {
 pub fn twist_in_plane(v: Vec3, n: Vec3, angle: f64) -> Vec3 {
     let h = 0.5 * angle;
     let h2 = h * h;
+    if h2 < 1e-17 {
+        // (1 − h²)/(1 + h²) rounds to 1 − 2h² and 2h/(1 + h²) to 2h: exact at round-off
+        return v * (1.0 - 2.0 * h2) + n.cross(v) * (2.0 * h);
+    }
     // 1/(1 + h²) by its series for the small angles of one step (error h¹⁰), else exactly
     let inv = if h2 < 1e-4 {
         1.0 - h2 * (1.0 - h2 * (1.0 - h2 * (1.0 - h2)))
@@ -108,6 +199,25 @@ mod tests {
         let rw = rotate_between(w, from, to);
         assert!((rw - Vec3::new(-2.4, 1.8, 0.0)).length() < 1e-14);
         assert!((rotate_between(from, from, to) - to).length() < 1e-15);
+    }
+
+    #[test]
+    fn tilt_from_step_equals_exact_tilt() {
+        let d_old = Vec3::new(1.3e-3, 0.2e-3, -0.1e-3);
+        for scale in [1e-12, 1e-9, 1e-6, 1e-4, 1e-2] {
+            let delta = Vec3::new(0.3, -0.7, 0.4) * scale;
+            let d = d_old + delta;
+            let n = d.normalize();
+            let fast = Tilt::from_step(n, d.length(), delta);
+            let exact = Tilt::between(d_old.normalize(), n);
+            let v = Vec3::new(0.0, 1.0, 2.0);
+            let (a, b) = (fast.rotate(v), exact.rotate(v));
+            assert!(
+                (a - b).length() < 1e-14,
+                "scale {scale}: {:e}",
+                (a - b).length()
+            );
+        }
     }
 
     #[test]

@@ -14,13 +14,17 @@
 //! Every parallel loop works on fixed-size chunks and writes only its own slots; every sum
 //! over chunks is taken in chunk order. The result is bitwise identical for any thread count.
 
+use std::time::Instant;
+
 use rayon::prelude::*;
+
+use crate::profile::since;
 
 use crate::error::EngineError;
 use crate::events::{BondKind, BreakMode, CrackEvent};
 use crate::interactions::{PairModel, ParallelBond, SmoothJoint};
 use crate::materials::{MaterialTable, ball_ball_stiffness, ball_wall_stiffness};
-use crate::math::Vec3;
+use crate::math::{Tilt, Vec3};
 use crate::models::parallel_bond::{self, BondOutcome, BondStatus};
 use crate::models::{Kinematics, linear, smooth_joint};
 use crate::params::TimeStepMode;
@@ -57,6 +61,7 @@ struct PassInput<'a> {
     pi: &'a [u32],
     pj: &'a [u32],
     link: &'a [u32],
+    row_start: &'a [u32],
     /// Δt used for the displacement increments: the step's Δt, or 0 for a force pass that
     /// follows no motion (preparation, bond installation).
     increment_dt: f64,
@@ -64,13 +69,16 @@ struct PassInput<'a> {
     time: f64,
 }
 
-/// Mutable slots of one chunk of pairs and of the bonds and joints they link to.
+/// Mutable slots of one work item of the force pass: a range of particle rows, the pairs of
+/// those rows, and the bonds and joints those pairs link to.
 struct PairChunk<'a> {
+    first_row: usize,
+    row_force: &'a mut [Vec3],
+    row_torque: &'a mut [Vec3],
     start: usize,
     model: &'a mut [PairModel],
     shear: &'a mut [Vec3],
     force: &'a mut [Vec3],
-    torque_i: &'a mut [Vec3],
     torque_j: &'a mut [Vec3],
     bonds: &'a mut [ParallelBond],
     bond_start: usize,
@@ -94,7 +102,13 @@ struct ChunkReport {
 /// v_rel = (vb − va) − (la ωa + lb ωb) × n, and the torques of a force f on the two particles
 /// are −la (n × f) and −lb (n × f).
 #[inline(always)]
-fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> (Kinematics, f64, f64) {
+fn pair_kinematics(
+    inp: &PassInput,
+    a: usize,
+    b: usize,
+    d: Vec3,
+    dist2: f64,
+) -> (Kinematics, f64, f64) {
     let (ra, rb) = (inp.radius[a], inp.radius[b]);
     let dist = dist2.sqrt();
     let n = d * (1.0 / dist);
@@ -109,7 +123,7 @@ fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> 
     let n_old = d_old * (1.0 / d_old.length());
     let kin = Kinematics {
         n,
-        n_old,
+        tilt: Tilt::between(n_old, n),
         gap,
         du,
         dtheta: (wb - wa) * dt,
@@ -118,120 +132,156 @@ fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> 
     (kin, la, lb)
 }
 
-fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
+fn force_chunk(inp: &PassInput, mut c: PairChunk) -> ChunkReport {
     let mut rep = ChunkReport::default();
-    for local in 0..c.model.len() {
-        let k = c.start + local;
-        let a = inp.pi[k] as usize;
-        let b = inp.pj[k] as usize;
-        let d = inp.pos[b] - inp.pos[a];
-        let dist2 = d.length_squared();
-        let rsum = inp.radius[a] + inp.radius[b];
-        let model = c.model[local];
-        if model == PairModel::Linear && dist2 >= rsum * rsum {
-            c.shear[local] = Vec3::ZERO;
-            c.force[local] = Vec3::ZERO;
-            c.torque_i[local] = Vec3::ZERO;
-            c.torque_j[local] = Vec3::ZERO;
-            continue;
+    for r in 0..c.row_force.len() {
+        let row = c.first_row + r;
+        let mut row_f = Vec3::ZERO;
+        let mut row_t = Vec3::ZERO;
+        for k in inp.row_start[row] as usize..inp.row_start[row + 1] as usize {
+            let (f, ti) = pair_force(inp, &mut c, k, &mut rep);
+            row_f += f;
+            row_t += ti;
         }
-        let (kin, la, lb) = pair_kinematics(inp, a, b, d, dist2);
-        let n = kin.n;
-        let mut f: Vec3;
-        let mut moment = Vec3::ZERO;
-        match model {
-            PairModel::Linear | PairModel::ParallelBond => {
-                let pm = inp.materials.pair(inp.material[a], inp.material[b]);
-                let (kn, ks) = ball_ball_stiffness(inp.radius[a], inp.radius[b], pm);
-                let lp = linear::LinearParams {
-                    kn,
-                    ks,
-                    fric: pm.fric,
-                };
-                let lf = linear::update(&kin, &lp, &mut c.shear[local]);
-                f = lf.total(n);
-                rep.slip += lf.slip_energy;
-                if kin.gap < 0.0 {
-                    rep.active += 1;
-                }
-                if model == PairModel::ParallelBond {
-                    if kin.gap >= 0.0 {
-                        rep.active += 1;
-                    }
-                    let bond = &mut c.bonds[inp.link[k] as usize - c.bond_start];
-                    match parallel_bond::update(&kin, &bond.params, &mut bond.state) {
-                        BondOutcome::Intact => {
-                            f += n * bond.state.normal + bond.state.shear;
-                            moment = n * bond.state.twist + bond.state.bend;
-                        }
-                        BondOutcome::Broken {
-                            mode,
-                            before,
-                            energy,
-                        } => {
-                            bond.status = match mode {
-                                BreakMode::Tensile => BondStatus::BrokenTension,
-                                BreakMode::Shear => BondStatus::BrokenShear,
-                            };
-                            c.model[local] = PairModel::Linear;
-                            rep.released += energy;
-                            rep.events.push(CrackEvent {
-                                step: inp.step,
-                                time: inp.time,
-                                position: inp.pos[a] + n * la,
-                                normal: n,
-                                radius: bond.params.radius,
-                                area: bond.params.area(),
-                                mode,
-                                kind: BondKind::ParallelBond,
-                                particle1: a as u32,
-                                particle2: b as u32,
-                                normal_force: before.normal,
-                                shear_force: before.shear,
-                                twist_moment: before.twist,
-                                bend_moment: before.bend,
-                                released_energy: energy,
-                            });
-                        }
-                    }
-                }
-            }
-            PairModel::SmoothJoint => {
-                let joint = &mut c.joints[inp.link[k] as usize - c.joint_start];
-                let out = smooth_joint::update(kin.du, &joint.params, &mut joint.state);
-                f = joint.state.normal * out.normal + out.shear;
-                rep.slip += out.slip_energy;
-                if joint.state.bonded || out.normal > 0.0 {
-                    rep.active += 1;
-                }
-                if let Some((mode, fnb, fsb, energy)) = out.broke {
-                    rep.released += energy;
-                    rep.events.push(CrackEvent {
-                        step: inp.step,
-                        time: inp.time,
-                        position: inp.pos[a] + n * la,
-                        normal: joint.state.normal,
-                        radius: joint.params.radius,
-                        area: joint.params.area(),
-                        mode,
-                        kind: BondKind::SmoothJoint,
-                        particle1: a as u32,
-                        particle2: b as u32,
-                        normal_force: fnb,
-                        shear_force: fsb,
-                        twist_moment: 0.0,
-                        bend_moment: Vec3::ZERO,
-                        released_energy: energy,
-                    });
-                }
-            }
-        }
-        let w = n.cross(f);
-        c.force[local] = f;
-        c.torque_i[local] = -(w * la) - moment;
-        c.torque_j[local] = -(w * lb) + moment;
+        c.row_force[r] = row_f;
+        c.row_torque[r] = row_t;
     }
     rep
+}
+
+/// Force pass of pair `k`: writes the force on j and the torque on j into the pair's slots and
+/// returns (force on j, torque on i) for the row sums.
+#[inline(always)]
+fn pair_force(inp: &PassInput, c: &mut PairChunk, k: usize, rep: &mut ChunkReport) -> (Vec3, Vec3) {
+    let local = k - c.start;
+    let a = inp.pi[k] as usize;
+    let b = inp.pj[k] as usize;
+    let d = inp.pos[b] - inp.pos[a];
+    let dist2 = d.length_squared();
+    let rsum = inp.radius[a] + inp.radius[b];
+    let model = c.model[local];
+    if model == PairModel::Linear && dist2 >= rsum * rsum {
+        c.shear[local] = Vec3::ZERO;
+        c.force[local] = Vec3::ZERO;
+        c.torque_j[local] = Vec3::ZERO;
+        return (Vec3::ZERO, Vec3::ZERO);
+    }
+    let (kin, la, lb) = pair_kinematics(inp, a, b, d, dist2);
+    let n = kin.n;
+    let mut f: Vec3;
+    let mut moment = Vec3::ZERO;
+    match model {
+        PairModel::Linear | PairModel::ParallelBond => {
+            let pm = inp.materials.pair(inp.material[a], inp.material[b]);
+            let (kn, ks) = ball_ball_stiffness(inp.radius[a], inp.radius[b], pm);
+            let lp = linear::LinearParams {
+                kn,
+                ks,
+                fric: pm.fric,
+            };
+            let lf = linear::update(&kin, &lp, &mut c.shear[local]);
+            f = lf.total(n);
+            rep.slip += lf.slip_energy;
+            if kin.gap < 0.0 {
+                rep.active += 1;
+            }
+            if model == PairModel::ParallelBond {
+                if kin.gap >= 0.0 {
+                    rep.active += 1;
+                }
+                let bond = &mut c.bonds[inp.link[k] as usize - c.bond_start];
+                match parallel_bond::update(&kin, &bond.params, &mut bond.state) {
+                    BondOutcome::Intact => {
+                        f += n * bond.state.normal + bond.state.shear;
+                        moment = n * bond.state.twist + bond.state.bend;
+                    }
+                    BondOutcome::Broken {
+                        mode,
+                        before,
+                        energy,
+                    } => {
+                        bond.status = match mode {
+                            BreakMode::Tensile => BondStatus::BrokenTension,
+                            BreakMode::Shear => BondStatus::BrokenShear,
+                        };
+                        c.model[local] = PairModel::Linear;
+                        rep.released += energy;
+                        rep.events.push(CrackEvent {
+                            step: inp.step,
+                            time: inp.time,
+                            position: inp.pos[a] + n * la,
+                            normal: n,
+                            radius: bond.params.radius,
+                            area: bond.params.area(),
+                            mode,
+                            kind: BondKind::ParallelBond,
+                            particle1: a as u32,
+                            particle2: b as u32,
+                            normal_force: before.normal,
+                            shear_force: before.shear,
+                            twist_moment: before.twist,
+                            bend_moment: before.bend,
+                            released_energy: energy,
+                        });
+                    }
+                }
+            }
+        }
+        PairModel::SmoothJoint => {
+            let joint = &mut c.joints[inp.link[k] as usize - c.joint_start];
+            let out = smooth_joint::update(kin.du, &joint.params, &mut joint.state);
+            f = joint.state.normal * out.normal + out.shear;
+            rep.slip += out.slip_energy;
+            if joint.state.bonded || out.normal > 0.0 {
+                rep.active += 1;
+            }
+            if let Some((mode, fnb, fsb, energy)) = out.broke {
+                rep.released += energy;
+                rep.events.push(CrackEvent {
+                    step: inp.step,
+                    time: inp.time,
+                    position: inp.pos[a] + n * la,
+                    normal: joint.state.normal,
+                    radius: joint.params.radius,
+                    area: joint.params.area(),
+                    mode,
+                    kind: BondKind::SmoothJoint,
+                    particle1: a as u32,
+                    particle2: b as u32,
+                    normal_force: fnb,
+                    shear_force: fsb,
+                    twist_moment: 0.0,
+                    bend_moment: Vec3::ZERO,
+                    released_energy: energy,
+                });
+            }
+        }
+    }
+    let w = n.cross(f);
+    c.force[local] = f;
+    c.torque_j[local] = -(w * lb) + moment;
+    (f, -(w * la) - moment)
+}
+
+/// One chunk of the wall pass: (chunk index, ((((shear, force), torque), normal), kn)).
+type WallChunk<'a> = (
+    usize,
+    (
+        (
+            ((&'a mut [Vec3], &'a mut [Vec3]), &'a mut [Vec3]),
+            &'a mut [f64],
+        ),
+        &'a mut [f64],
+    ),
+);
+
+/// Per-wall totals of one chunk of the wall pass.
+#[derive(Clone, Copy, Default)]
+struct WallTotals {
+    force: Vec3,
+    normal: f64,
+    count: u32,
+    kn: f64,
 }
 
 /// One chunk of the motion pass: (chunk index, ((positions, velocities), spins)).
@@ -261,13 +311,20 @@ impl World {
             .is_multiple_of(self.params.timestep_refresh_interval.max(1))
             && self.step_count > 0
         {
+            let t = Instant::now();
             self.refresh_timestep()?;
+            self.timings.timestep += since(t);
         }
-        self.motion()?;
+        let t = Instant::now();
+        let moved = self.motion();
+        self.timings.motion += since(t);
+        moved?;
         self.step_count += 1;
         self.time += self.dt;
         if self.needs_rebuild() {
+            let t = Instant::now();
             self.rebuild();
+            self.timings.detection += since(t);
         }
         self.force_pass(true);
         Ok(())
@@ -307,7 +364,7 @@ impl World {
             crate::detection::neighbors::wall_pairs(&p.pos, &p.radius, &self.walls, skin);
         self.contacts.merge_pairs(&pairs);
         self.contacts.merge_walls(&wall_pairs);
-        self.contacts.rebuild_adjacency(p.len());
+        self.contacts.rebuild_index(p.len());
         self.contacts.reference_pos.clone_from(&p.pos);
         self.contacts.rebuilds += 1;
         self.max_displacement = 0.0;
@@ -435,30 +492,32 @@ impl World {
     /// `incremental` is true after a motion stage; otherwise (preparation, bond installation)
     /// no displacement increment is applied, so recomputing forces never moves a contact.
     pub(crate) fn force_pass(&mut self, incremental: bool) {
-        let npairs = self.contacts.pairs.len();
-        let nchunks = npairs.div_ceil(PAIR_CHUNK);
-        let starts: Vec<usize> = (0..nchunks).map(|c| c * PAIR_CHUNK).collect();
+        let t0 = Instant::now();
+        let c = &mut self.contacts;
+        let npairs = c.pairs.len();
+        let rows: Vec<usize> = c.chunk_rows.iter().map(|&r| r as usize).collect();
+        let nchunks = rows.len().saturating_sub(1);
+        let starts: Vec<usize> = rows[..nchunks]
+            .iter()
+            .map(|&r| c.row_start[r] as usize)
+            .collect();
+        let lower = |s: usize, len: usize, f: &dyn Fn(u64) -> usize| -> usize {
+            if s == 0 {
+                0
+            } else if s >= npairs {
+                len
+            } else {
+                f(c.pairs.key(s))
+            }
+        };
         let bond_starts: Vec<usize> = starts
             .iter()
-            .map(|&s| {
-                if s == 0 {
-                    0
-                } else {
-                    self.contacts.bond_lower_bound(self.contacts.pairs.key(s))
-                }
-            })
+            .map(|&s| lower(s, c.bonds.len(), &|key| c.bond_lower_bound(key)))
             .collect();
         let joint_starts: Vec<usize> = starts
             .iter()
-            .map(|&s| {
-                if s == 0 {
-                    0
-                } else {
-                    self.contacts.joint_lower_bound(self.contacts.pairs.key(s))
-                }
-            })
+            .map(|&s| lower(s, c.joints.len(), &|key| c.joint_lower_bound(key)))
             .collect();
-        let c = &mut self.contacts;
         let pairs = &mut c.pairs;
         let inp = PassInput {
             pos: &self.particles.pos,
@@ -470,35 +529,44 @@ impl World {
             pi: &pairs.i,
             pj: &pairs.j,
             link: &pairs.link,
+            row_start: &c.row_start,
             increment_dt: if incremental { self.dt } else { 0.0 },
             step: self.step_count,
             time: self.time,
         };
         let mut chunks = Vec::with_capacity(nchunks);
         if nchunks > 0 {
+            let row_f = split_at_offsets(&mut c.row_force, &rows[..nchunks]);
+            let row_t = split_at_offsets(&mut c.row_torque, &rows[..nchunks]);
             let models = split_at_offsets(&mut pairs.model, &starts);
             let shears = split_at_offsets(&mut pairs.shear, &starts);
             let forces = split_at_offsets(&mut pairs.force, &starts);
-            let tis = split_at_offsets(&mut pairs.torque_i, &starts);
             let tjs = split_at_offsets(&mut pairs.torque_j, &starts);
             let bonds = split_at_offsets(&mut c.bonds, &bond_starts);
             let joints = split_at_offsets(&mut c.joints, &joint_starts);
-            let iter = models
+            let iter = row_f
                 .into_iter()
+                .zip(row_t)
+                .zip(models)
                 .zip(shears)
                 .zip(forces)
-                .zip(tis)
                 .zip(tjs)
                 .zip(bonds)
                 .zip(joints)
                 .enumerate();
-            for (ci, ((((((model, shear), force), torque_i), torque_j), bonds), joints)) in iter {
+            for (
+                ci,
+                (((((((row_force, row_torque), model), shear), force), torque_j), bonds), joints),
+            ) in iter
+            {
                 chunks.push(PairChunk {
+                    first_row: rows[ci],
+                    row_force,
+                    row_torque,
                     start: starts[ci],
                     model,
                     shear,
                     force,
-                    torque_i,
                     torque_j,
                     bonds,
                     bond_start: bond_starts[ci],
@@ -523,117 +591,136 @@ impl World {
             self.events.extend(r.events);
         }
         self.active_pairs = active;
+        let t1 = Instant::now();
+        self.timings.pairs += (t1 - t0).as_secs_f64();
         self.wall_force_pass(incremental);
+        let t2 = Instant::now();
+        self.timings.walls += (t2 - t1).as_secs_f64();
         self.gather();
+        self.timings.gather += since(t2);
     }
 
     fn wall_force_pass(&mut self, incremental: bool) {
         let dt = if incremental { self.dt } else { 0.0 };
         let p = &self.particles;
         let walls = &self.walls;
+        let nwalls = walls.len();
         let wp = &mut self.contacts.walls;
         let (particle, wall) = (&wp.particle, &wp.wall);
-        let slip: Vec<f64> = wp
-            .shear
-            .par_chunks_mut(PAIR_CHUNK)
-            .zip(wp.force.par_chunks_mut(PAIR_CHUNK))
-            .zip(wp.torque.par_chunks_mut(PAIR_CHUNK))
-            .zip(wp.normal.par_chunks_mut(PAIR_CHUNK))
-            .zip(wp.kn.par_chunks_mut(PAIR_CHUNK))
-            .enumerate()
-            .map(|(c, ((((shear, force), torque), normal), knv))| {
-                let mut slip = 0.0;
-                for l in 0..shear.len() {
-                    let k = c * PAIR_CHUNK + l;
-                    let i = particle[k] as usize;
-                    let w = &walls[wall[k] as usize];
-                    let (x, r) = (p.pos[i], p.radius[i]);
-                    let touch = if w.enabled { w.touch(x, r) } else { None };
-                    let Some(t) = touch.filter(|t| t.gap < 0.0) else {
-                        shear[l] = Vec3::ZERO;
-                        force[l] = Vec3::ZERO;
-                        torque[l] = Vec3::ZERO;
-                        normal[l] = 0.0;
-                        knv[l] = 0.0;
-                        continue;
-                    };
-                    let n = t.normal;
-                    let xc = x - n * (r + 0.5 * t.gap);
-                    let lever = xc - x;
-                    let vw = w.surface_velocity(n);
-                    let du = (p.vel[i] + p.angvel[i].cross(lever) - vw) * dt;
-                    let n_old = match w.shape {
-                        crate::walls::WallShape::Plane { .. } => n,
-                        _ => w
-                            .touch(x - (p.vel[i] - w.velocity) * dt, r)
-                            .map_or(n, |t| t.normal),
-                    };
-                    let kin = Kinematics {
-                        n,
-                        n_old,
-                        gap: t.gap,
-                        du,
-                        dtheta: p.angvel[i] * dt,
-                        twist: 0.5 * p.angvel[i].dot(n) * dt,
-                    };
-                    let (kn, ks) = ball_wall_stiffness(r, &w.material);
-                    let lp = linear::LinearParams {
-                        kn,
-                        ks,
-                        fric: w.material.fric,
-                    };
-                    let lf = linear::update(&kin, &lp, &mut shear[l]);
-                    slip += lf.slip_energy;
-                    let f = lf.total(n);
-                    force[l] = f;
-                    torque[l] = lever.cross(f);
-                    normal[l] = lf.normal;
-                    knv[l] = kn;
-                }
-                slip
-            })
-            .collect();
-        for s in slip {
-            self.energy.slip += s;
-        }
+        let work = |(c, ((((shear, force), torque), normal), knv)): WallChunk| {
+            let mut slip = 0.0;
+            let mut totals = vec![WallTotals::default(); nwalls];
+            for l in 0..shear.len() {
+                let k = c * PAIR_CHUNK + l;
+                let i = particle[k] as usize;
+                let w = &walls[wall[k] as usize];
+                let (x, r) = (p.pos[i], p.radius[i]);
+                let touch = if w.enabled { w.touch(x, r) } else { None };
+                let Some(t) = touch.filter(|t| t.gap < 0.0) else {
+                    shear[l] = Vec3::ZERO;
+                    force[l] = Vec3::ZERO;
+                    torque[l] = Vec3::ZERO;
+                    normal[l] = 0.0;
+                    knv[l] = 0.0;
+                    continue;
+                };
+                let n = t.normal;
+                let lever = -n * (r + 0.5 * t.gap);
+                let vw = w.surface_velocity(n);
+                let du = (p.vel[i] + p.angvel[i].cross(lever) - vw) * dt;
+                let tilt = match w.shape {
+                    crate::walls::WallShape::Plane { .. } => Tilt::NONE,
+                    _ => w
+                        .touch(x - (p.vel[i] - w.velocity) * dt, r)
+                        .map_or(Tilt::NONE, |t| Tilt::between(t.normal, n)),
+                };
+                let kin = Kinematics {
+                    n,
+                    tilt,
+                    gap: t.gap,
+                    du,
+                    dtheta: p.angvel[i] * dt,
+                    twist: 0.5 * p.angvel[i].dot(n) * dt,
+                };
+                let (kn, ks) = ball_wall_stiffness(r, &w.material);
+                let lp = linear::LinearParams {
+                    kn,
+                    ks,
+                    fric: w.material.fric,
+                };
+                let lf = linear::update(&kin, &lp, &mut shear[l]);
+                slip += lf.slip_energy;
+                let f = lf.total(n);
+                force[l] = f;
+                torque[l] = lever.cross(f);
+                normal[l] = lf.normal;
+                knv[l] = kn;
+                let tot = &mut totals[wall[k] as usize];
+                tot.force -= f;
+                tot.normal += lf.normal;
+                tot.count += 1;
+                tot.kn += kn;
+            }
+            (slip, totals)
+        };
+        let reports: Vec<(f64, Vec<WallTotals>)> = if wp.len() <= PAIR_CHUNK {
+            wp.shear
+                .chunks_mut(PAIR_CHUNK)
+                .zip(wp.force.chunks_mut(PAIR_CHUNK))
+                .zip(wp.torque.chunks_mut(PAIR_CHUNK))
+                .zip(wp.normal.chunks_mut(PAIR_CHUNK))
+                .zip(wp.kn.chunks_mut(PAIR_CHUNK))
+                .enumerate()
+                .map(work)
+                .collect()
+        } else {
+            wp.shear
+                .par_chunks_mut(PAIR_CHUNK)
+                .zip(wp.force.par_chunks_mut(PAIR_CHUNK))
+                .zip(wp.torque.par_chunks_mut(PAIR_CHUNK))
+                .zip(wp.normal.par_chunks_mut(PAIR_CHUNK))
+                .zip(wp.kn.par_chunks_mut(PAIR_CHUNK))
+                .enumerate()
+                .map(work)
+                .collect()
+        };
         for w in &mut self.walls {
             w.force = Vec3::ZERO;
             w.normal_force_sum = 0.0;
             w.contact_count = 0;
             w.stiffness_sum = 0.0;
         }
-        let wp = &self.contacts.walls;
-        for k in 0..wp.len() {
-            if wp.kn[k] == 0.0 {
-                continue;
+        for (slip, totals) in reports {
+            self.energy.slip += slip;
+            for (w, t) in self.walls.iter_mut().zip(totals) {
+                w.force += t.force;
+                w.normal_force_sum += t.normal;
+                w.contact_count += t.count;
+                w.stiffness_sum += t.kn;
             }
-            let w = &mut self.walls[wp.wall[k] as usize];
-            w.force -= wp.force[k];
-            w.normal_force_sum += wp.normal[k];
-            w.contact_count += 1;
-            w.stiffness_sum += wp.kn[k];
         }
     }
 
     fn gather(&mut self) {
         let c = &self.contacts;
-        let (start, adj) = (&c.adjacency_start, &c.adjacency);
-        let (pf, ti, tj) = (&c.pairs.force, &c.pairs.torque_i, &c.pairs.torque_j);
+        let (pf, tj) = (&c.pairs.force, &c.pairs.torque_j);
+        let (row_f, row_t) = (&c.row_force, &c.row_torque);
+        let (col_start, col) = (&c.col_start, &c.col);
+        let wp = &c.walls;
+        let wall_start = &c.wall_start;
         let p = &mut self.particles;
         let work = |(ch, (force, torque)): (usize, (&mut [Vec3], &mut [Vec3]))| {
             for l in 0..force.len() {
                 let i = ch * PARTICLE_CHUNK + l;
-                let mut f = Vec3::ZERO;
-                let mut t = Vec3::ZERO;
-                for &e in &adj[start[i] as usize..start[i + 1] as usize] {
-                    let k = (e >> 1) as usize;
-                    if e & 1 == 0 {
-                        f -= pf[k];
-                        t += ti[k];
-                    } else {
-                        f += pf[k];
-                        t += tj[k];
-                    }
+                let mut f = -row_f[i];
+                let mut t = row_t[i];
+                for &k in &col[col_start[i] as usize..col_start[i + 1] as usize] {
+                    f += pf[k as usize];
+                    t += tj[k as usize];
+                }
+                for k in wall_start[i] as usize..wall_start[i + 1] as usize {
+                    f += wp.force[k];
+                    t += wp.torque[k];
                 }
                 force[l] = f;
                 torque[l] = t;
@@ -651,14 +738,6 @@ impl World {
                 .zip(p.torque.par_chunks_mut(PARTICLE_CHUNK))
                 .enumerate()
                 .for_each(work);
-        }
-        let wp = &c.walls;
-        for k in 0..wp.len() {
-            if wp.kn[k] != 0.0 {
-                let i = wp.particle[k] as usize;
-                p.force[i] += wp.force[k];
-                p.torque[i] += wp.torque[k];
-            }
         }
         for load in &self.loads {
             let i = load.particle as usize;
@@ -733,10 +812,7 @@ impl World {
                     let i = ch * PARTICLE_CHUNK + l;
                     let mut kt = 0.0;
                     let mut kr = 0.0;
-                    for &e in &c.adjacency
-                        [c.adjacency_start[i] as usize..c.adjacency_start[i + 1] as usize]
-                    {
-                        let k = (e >> 1) as usize;
+                    c.for_each_pair_index(i, |k, _, _| {
                         let (a, b) = (c.pairs.i[k] as usize, c.pairs.j[k] as usize);
                         let d = p.pos[b] - p.pos[a];
                         let dist = d.length();
@@ -769,7 +845,7 @@ impl World {
                                 }
                             }
                         }
-                    }
+                    });
                     *slot = (kt, kr);
                 }
             });

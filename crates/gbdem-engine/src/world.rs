@@ -105,6 +105,9 @@ pub struct World {
     pub(crate) max_displacement: f64,
     pub(crate) active_pairs: usize,
     pub(crate) events: Vec<CrackEvent>,
+    /// Wall-clock seconds per stage (not saved in checkpoints).
+    #[serde(skip)]
+    pub timings: crate::profile::StageTimes,
 }
 
 impl World {
@@ -139,6 +142,7 @@ impl World {
             max_displacement: 0.0,
             active_pairs: 0,
             events: Vec::new(),
+            timings: Default::default(),
         }
     }
 
@@ -512,31 +516,19 @@ impl World {
 
     /// Total force on particle `i` from its ball–ball contacts in the last pass (N).
     pub fn contact_force_sum(&self, i: usize) -> Vec3 {
-        let c = &self.contacts;
         let mut f = Vec3::ZERO;
-        for &e in &c.adjacency[c.adjacency_start[i] as usize..c.adjacency_start[i + 1] as usize] {
-            let k = (e >> 1) as usize;
-            if e & 1 == 0 {
-                f -= c.pairs.force[k];
-            } else {
-                f += c.pairs.force[k];
-            }
-        }
+        self.for_each_pair_of(i, |_, _, force| f += force);
         f
     }
 
     /// Visit the ball–ball pair slots touching particle `i`: `(pair index, other particle, force
-    /// on i (N))`, in pair order.
+    /// on i (N))`; first the pairs where i is the lower index, then the others, in pair order.
     pub fn for_each_pair_of(&self, i: usize, mut f: impl FnMut(usize, usize, Vec3)) {
         let c = &self.contacts;
-        for &e in &c.adjacency[c.adjacency_start[i] as usize..c.adjacency_start[i + 1] as usize] {
-            let k = (e >> 1) as usize;
-            if e & 1 == 0 {
-                f(k, c.pairs.j[k] as usize, -c.pairs.force[k]);
-            } else {
-                f(k, c.pairs.i[k] as usize, c.pairs.force[k]);
-            }
-        }
+        c.for_each_pair_index(i, |k, other, is_i| {
+            let force = c.pairs.force[k];
+            f(k, other, if is_i { -force } else { force });
+        });
     }
 }
 

@@ -3,8 +3,14 @@
 use gbdem_specimen::bench::{BenchModel, bench_world};
 
 fn main() {
-    let n: usize = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(10_000);
-    let steps: u64 = std::env::args().nth(2).map(|s| s.parse().unwrap()).unwrap_or(500);
+    let n: usize = std::env::args()
+        .nth(1)
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(10_000);
+    let steps: u64 = std::env::args()
+        .nth(2)
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(500);
     let model = match std::env::args().nth(3).as_deref() {
         Some("bonded") => BenchModel::Bonded,
         Some("joints") => BenchModel::BondedWithJoints(0.5),
@@ -21,18 +27,33 @@ fn main() {
             w
         }
     };
-    world.run(50).unwrap();
-    let t = std::time::Instant::now();
-    world.run(steps).unwrap();
-    let s = t.elapsed().as_secs_f64();
+    if let Some(skin) = std::env::var("SKIN")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+    {
+        world.params.skin = skin;
+        world.invalidate();
+    }
+    let pool = rayon::ThreadPoolBuilder::new().build().unwrap();
+    let s = pool.install(|| {
+        world.run(50).unwrap();
+        world.timings = Default::default();
+        let t = std::time::Instant::now();
+        world.run(steps).unwrap();
+        t.elapsed().as_secs_f64()
+    });
     let c = world.active_contacts();
     println!(
-        "particles {} pairs {} contacts {} {:.3} ms/step {:.3e} contact-steps/s rebuilds {}",
+        "particles {} pairs {} wall pairs {} contacts {} {:.3} ms/step {:.3e} contact-steps/s rebuilds {}",
         world.particles.len(),
         world.contacts.pairs.len(),
+        world.contacts.walls.len(),
         c,
         s * 1e3 / steps as f64,
         c as f64 * steps as f64 / s,
         world.contacts.rebuilds
     );
+    for (name, sec) in world.timings.entries() {
+        println!("  {name:10} {:.3} ms/step", sec * 1e3 / steps as f64);
+    }
 }

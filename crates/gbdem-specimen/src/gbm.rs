@@ -51,7 +51,15 @@ impl BondModel {
     /// stiffness factor `k`.
     pub fn params(&self, r1: f64, r2: f64, s: f64, k: f64) -> BondParams {
         let mut p = BondParams::from_deformability(
-            self.emod, self.kratio, self.rmul, r1, r2, self.ten, self.coh, self.fa_deg, self.mcf,
+            self.emod,
+            self.kratio,
+            self.rmul,
+            r1,
+            r2,
+            self.ten,
+            self.coh,
+            self.fa_deg,
+            self.mcf,
         );
         p.ten *= s;
         p.coh *= s;
@@ -249,7 +257,10 @@ impl GbmModel {
     /// Check the model; errors name the material-file key.
     pub fn validate(&self) -> Result<(), SpecimenError> {
         if self.minerals.is_empty() {
-            return Err(SpecimenError::invalid("minerals", "at least one mineral is needed"));
+            return Err(SpecimenError::invalid(
+                "minerals",
+                "at least one mineral is needed",
+            ));
         }
         let sum: f64 = self.minerals.iter().map(|m| m.fraction).sum();
         if (sum - 1.0).abs() > 1e-3 {
@@ -272,15 +283,26 @@ impl GbmModel {
             ];
             for (k, v) in positive {
                 if v.is_nan() || v <= 0.0 {
-                    return Err(SpecimenError::invalid(&key(k), format!("must be > 0, got {v}")));
+                    return Err(SpecimenError::invalid(
+                        &key(k),
+                        format!("must be > 0, got {v}"),
+                    ));
                 }
             }
             if m.crystal_size_half_range < 0.0 {
-                return Err(SpecimenError::invalid(&key("crystal_size_half_range_mm"), "must be ≥ 0"));
+                return Err(SpecimenError::invalid(
+                    &key("crystal_size_half_range_mm"),
+                    "must be ≥ 0",
+                ));
             }
         }
         let i = &self.interface;
-        for (k, v) in [("interface.emod_gpa", i.linear.emod), ("interface.pb_emod_gpa", i.bond.emod), ("interface.kratio", i.linear.kratio), ("interface.pb_kratio", i.bond.kratio)] {
+        for (k, v) in [
+            ("interface.emod_gpa", i.linear.emod),
+            ("interface.pb_emod_gpa", i.bond.emod),
+            ("interface.kratio", i.linear.kratio),
+            ("interface.pb_kratio", i.bond.kratio),
+        ] {
             if v.is_nan() || v <= 0.0 {
                 return Err(SpecimenError::invalid(k, format!("must be > 0, got {v}")));
             }
@@ -309,19 +331,37 @@ impl GbmModel {
 }
 
 /// Cut the packing in `world` (made in `vessel`) into grains and cement it with `model`.
-pub fn assemble(world: &mut World, vessel: &Vessel, model: &GbmModel, seed: u64) -> Result<(GbmReport, GrainMap), SpecimenError> {
+pub fn assemble(
+    world: &mut World,
+    vessel: &Vessel,
+    model: &GbmModel,
+    seed: u64,
+) -> Result<(GbmReport, GrainMap), SpecimenError> {
     model.validate()?;
     let minerals: Vec<MineralSpec> = model
         .minerals
         .iter()
-        .map(|m| MineralSpec::new(m.name.clone(), m.fraction, m.crystal_size, m.crystal_size_half_range))
+        .map(|m| {
+            MineralSpec::new(
+                m.name.clone(),
+                m.fraction,
+                m.crystal_size,
+                m.crystal_size_half_range,
+            )
+        })
         .collect();
     let mut config = GrainConfig::new(minerals, model.grains.sizing);
     config.tessellation = model.grains.tessellation;
     let b = vessel.bounds();
     let region = GrainRegion::new(b.min, b.max);
     let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed ^ 0x6772_6169_6e73);
-    let structure: GrainStructure = build_grains(&world.particles.pos, &world.particles.radius, &region, &config, &mut rng)?;
+    let structure: GrainStructure = build_grains(
+        &world.particles.pos,
+        &world.particles.radius,
+        &region,
+        &config,
+        &mut rng,
+    )?;
 
     // materials: one slot per mineral, then the interface slot
     let mut mats: Vec<LinearMaterial> = model.minerals.iter().map(|m| m.linear).collect();
@@ -358,7 +398,9 @@ pub fn assemble(world: &mut World, vessel: &Vessel, model: &GbmModel, seed: u64)
         }
         boundary += 1;
         match model.interface.boundary {
-            BoundaryModel::ParallelBond => Some(BondSpec::Parallel(model.interface.bond.params(r1, r2, s, k))),
+            BoundaryModel::ParallelBond => Some(BondSpec::Parallel(
+                model.interface.bond.params(r1, r2, s, k),
+            )),
             BoundaryModel::SmoothJoint => {
                 let normal = match model.interface.joint_normal {
                     JointNormal::Contact => c.normal,
@@ -370,7 +412,11 @@ pub fn assemble(world: &mut World, vessel: &Vessel, model: &GbmModel, seed: u64)
                         }
                     },
                 };
-                Some(BondSpec::Joint { params: model.joint_params(r1, r2, s, k), normal, bonded: true })
+                Some(BondSpec::Joint {
+                    params: model.joint_params(r1, r2, s, k),
+                    normal,
+                    bonded: true,
+                })
             }
         }
     })?;

@@ -114,16 +114,25 @@ impl PackingParams {
     pub fn validate(&self, vessel: &Vessel) -> Result<(), SpecimenError> {
         let bad = |key: &str, msg: String| Err(SpecimenError::invalid(key, msg));
         if !(self.diameter_min > 0.0) {
-            return bad("particles.diameter_min_mm", format!("must be > 0, got {} m", self.diameter_min));
+            return bad(
+                "particles.diameter_min_mm",
+                format!("must be > 0, got {} m", self.diameter_min),
+            );
         }
         if !(self.diameter_max >= self.diameter_min) {
             return bad(
                 "particles.diameter_max_mm",
-                format!("must be ≥ diameter_min ({} m), got {} m", self.diameter_min, self.diameter_max),
+                format!(
+                    "must be ≥ diameter_min ({} m), got {} m",
+                    self.diameter_min, self.diameter_max
+                ),
             );
         }
         if !(self.porosity > 0.0 && self.porosity < 1.0) {
-            return bad("genesis.porosity", format!("must lie in (0, 1), got {}", self.porosity));
+            return bad(
+                "genesis.porosity",
+                format!("must lie in (0, 1), got {}", self.porosity),
+            );
         }
         if vessel.min_dimension() < 3.0 * self.diameter_max {
             return bad(
@@ -136,10 +145,16 @@ impl PackingParams {
             );
         }
         if !(self.initial_radius_factor > 0.0 && self.initial_radius_factor <= 1.0) {
-            return bad("genesis.initial_radius_factor", format!("must lie in (0, 1], got {}", self.initial_radius_factor));
+            return bad(
+                "genesis.initial_radius_factor",
+                format!("must lie in (0, 1], got {}", self.initial_radius_factor),
+            );
         }
         if !(self.isotropic_stress >= 0.0) {
-            return bad("genesis.isotropic_stress_mpa", format!("must be ≥ 0, got {} Pa", self.isotropic_stress));
+            return bad(
+                "genesis.isotropic_stress_mpa",
+                format!("must be ≥ 0, got {} Pa", self.isotropic_stress),
+            );
         }
         if !(self.contact_emod > 0.0) || !(self.wall_emod > 0.0) || !(self.density > 0.0) {
             return bad("genesis", "moduli and density must be > 0".into());
@@ -172,7 +187,11 @@ pub struct PackingReport {
 }
 
 /// Draw diameters (m) until their solid volume reaches `target_volume` (m³).
-pub fn draw_diameters(params: &PackingParams, target_volume: f64, rng: &mut ChaCha8Rng) -> Vec<f64> {
+pub fn draw_diameters(
+    params: &PackingParams,
+    target_volume: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<f64> {
     let (lo, hi) = (params.diameter_min, params.diameter_max);
     let mut out = Vec::new();
     let mut volume = 0.0;
@@ -235,7 +254,9 @@ impl VesselServo {
         let max_speed = 0.2;
         Self {
             vessel,
-            servos: (0..world.walls.len()).map(|w| WallServo::new(w, target, max_speed)).collect(),
+            servos: (0..world.walls.len())
+                .map(|w| WallServo::new(w, target, max_speed))
+                .collect(),
         }
     }
 
@@ -259,18 +280,30 @@ impl VesselServo {
 
     fn stresses(&self, world: &World) -> Vec<f64> {
         let areas = self.vessel.wall_areas(&world.walls);
-        world.walls.iter().zip(&areas).map(|(w, a)| w.normal_force_sum / a).collect()
+        world
+            .walls
+            .iter()
+            .zip(&areas)
+            .map(|(w, a)| w.normal_force_sum / a)
+            .collect()
     }
 }
 
 /// Generate a packing in `vessel`; `seed` drives every random choice.
-pub fn make_packing(vessel: &Vessel, params: &PackingParams, seed: u64) -> Result<(World, PackingReport), SpecimenError> {
+pub fn make_packing(
+    vessel: &Vessel,
+    params: &PackingParams,
+    seed: u64,
+) -> Result<(World, PackingReport), SpecimenError> {
     params.validate(vessel)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let target = (1.0 - params.porosity) * vessel.volume();
     let diameters = draw_diameters(params, target, &mut rng);
     if diameters.len() > 20_000_000 {
-        return Err(SpecimenError::invalid("vessel", format!("{} particles are too many", diameters.len())));
+        return Err(SpecimenError::invalid(
+            "vessel",
+            format!("{} particles are too many", diameters.len()),
+        ));
     }
     let s0 = params.initial_radius_factor;
     let mut centres = Vec::with_capacity(diameters.len());
@@ -288,13 +321,22 @@ pub fn make_packing(vessel: &Vessel, params: &PackingParams, seed: u64) -> Resul
     let contact = LinearMaterial::new(params.contact_emod, params.contact_kratio, 0.0);
     let walls = vessel.walls(LinearMaterial::new(params.wall_emod, 1.0, 0.0));
     let step = StepParams {
-        timestep: TimeStepMode::Auto { safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY },
+        timestep: TimeStepMode::Auto {
+            safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY,
+        },
         local_damping: params.damping,
         skin: 0.1 * params.diameter_min,
         ..StepParams::default()
     };
     let domain = vessel.bounds().expanded(vessel.min_dimension());
-    let mut world = World::new(particles, MaterialTable::new(vec![contact]), walls, step, domain, seed);
+    let mut world = World::new(
+        particles,
+        MaterialTable::new(vec![contact]),
+        walls,
+        step,
+        domain,
+        seed,
+    );
     let mut phases: Vec<(String, u64)> = Vec::new();
 
     // radius expansion
@@ -303,11 +345,17 @@ pub fn make_packing(vessel: &Vessel, params: &PackingParams, seed: u64) -> Resul
         set_radii(&mut world, &full, s);
         world.run(params.steps_per_stage)?;
     }
-    phases.push(("expansion".into(), params.steps_per_stage * params.expansion_stages.max(1) as u64));
+    phases.push((
+        "expansion".into(),
+        params.steps_per_stage * params.expansion_stages.max(1) as u64,
+    ));
 
     // isotropic stress with servo-controlled walls
     let servo = VesselServo::new(*vessel, &world, params.isotropic_stress);
-    phases.push(("isotropic stress".into(), servo_phase(&mut world, &servo, params, params.max_phase_steps)?));
+    phases.push((
+        "isotropic stress".into(),
+        servo_phase(&mut world, &servo, params, params.max_phase_steps)?,
+    ));
 
     // floater elimination
     let mut floaters = count_floaters(&world, params.min_contacts);
@@ -317,11 +365,19 @@ pub fn make_packing(vessel: &Vessel, params: &PackingParams, seed: u64) -> Resul
         }
         grow_floaters(&mut world, &floaters, &full, params);
         let budget = params.max_phase_steps / 4;
-        phases.push((format!("floaters ({})", floaters.len()), servo_phase(&mut world, &servo, params, budget)?));
+        phases.push((
+            format!("floaters ({})", floaters.len()),
+            servo_phase(&mut world, &servo, params, budget)?,
+        ));
         floaters = count_floaters(&world, params.min_contacts);
     }
     servo.stop(&mut world);
-    for v in world.particles.vel.iter_mut().chain(world.particles.angvel.iter_mut()) {
+    for v in world
+        .particles
+        .vel
+        .iter_mut()
+        .chain(world.particles.angvel.iter_mut())
+    {
         *v = Vec3::ZERO;
     }
     world.invalidate();
@@ -357,7 +413,10 @@ fn set_radii(world: &mut World, full: &[f64], factor: f64) {
 /// order against the current radii, so the result is deterministic.
 fn grow_floaters(world: &mut World, floaters: &[usize], full: &[f64], params: &PackingParams) {
     let p = &world.particles;
-    let grid = CellGrid::build(&p.pos, 2.0 * params.diameter_max * params.floater_growth_cap);
+    let grid = CellGrid::build(
+        &p.pos,
+        2.0 * params.diameter_max * params.floater_growth_cap,
+    );
     let k = params.min_contacts.max(1) as usize;
     let mut new_radius = Vec::with_capacity(floaters.len());
     for &i in floaters {
@@ -386,7 +445,12 @@ fn grow_floaters(world: &mut World, floaters: &[usize], full: &[f64], params: &P
     world.invalidate();
 }
 
-fn servo_phase(world: &mut World, servo: &VesselServo, params: &PackingParams, max_steps: u64) -> Result<u64, SpecimenError> {
+fn servo_phase(
+    world: &mut World,
+    servo: &VesselServo,
+    params: &PackingParams,
+    max_steps: u64,
+) -> Result<u64, SpecimenError> {
     let mut steps = 0;
     let mut calm = 0;
     while steps < max_steps {

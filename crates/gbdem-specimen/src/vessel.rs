@@ -51,9 +51,18 @@ impl Vessel {
     /// Interior volume (m³).
     pub fn volume(&self) -> f64 {
         match *self {
-            Vessel::Cylinder { diameter, height } => 0.25 * std::f64::consts::PI * diameter * diameter * height,
-            Vessel::Prism { width, depth, height } => width * depth * height,
-            Vessel::Disc { diameter, thickness } => 0.25 * std::f64::consts::PI * diameter * diameter * thickness,
+            Vessel::Cylinder { diameter, height } => {
+                0.25 * std::f64::consts::PI * diameter * diameter * height
+            }
+            Vessel::Prism {
+                width,
+                depth,
+                height,
+            } => width * depth * height,
+            Vessel::Disc {
+                diameter,
+                thickness,
+            } => 0.25 * std::f64::consts::PI * diameter * diameter * thickness,
         }
     }
 
@@ -73,7 +82,9 @@ impl Vessel {
     /// Radius of a round vessel (m).
     pub fn radius(&self) -> Option<f64> {
         match *self {
-            Vessel::Cylinder { diameter, .. } | Vessel::Disc { diameter, .. } => Some(0.5 * diameter),
+            Vessel::Cylinder { diameter, .. } | Vessel::Disc { diameter, .. } => {
+                Some(0.5 * diameter)
+            }
             Vessel::Prism { .. } => None,
         }
     }
@@ -81,7 +92,11 @@ impl Vessel {
     /// Bounding box of the interior (m).
     pub fn bounds(&self) -> Aabb {
         match *self {
-            Vessel::Prism { width, depth, height } => Aabb::new(Vec3::ZERO, Vec3::new(width, depth, height)),
+            Vessel::Prism {
+                width,
+                depth,
+                height,
+            } => Aabb::new(Vec3::ZERO, Vec3::new(width, depth, height)),
             _ => {
                 let r = self.radius().unwrap();
                 Aabb::new(Vec3::new(-r, -r, 0.0), Vec3::new(r, r, self.height()))
@@ -93,8 +108,15 @@ impl Vessel {
     pub fn min_dimension(&self) -> f64 {
         match *self {
             Vessel::Cylinder { diameter, height } => diameter.min(height),
-            Vessel::Prism { width, depth, height } => width.min(depth).min(height),
-            Vessel::Disc { diameter, thickness } => diameter.min(thickness),
+            Vessel::Prism {
+                width,
+                depth,
+                height,
+            } => width.min(depth).min(height),
+            Vessel::Disc {
+                diameter,
+                thickness,
+            } => diameter.min(thickness),
         }
     }
 
@@ -105,7 +127,9 @@ impl Vessel {
             return false;
         }
         match *self {
-            Vessel::Prism { width, depth, .. } => x.x >= r && x.x <= width - r && x.y >= r && x.y <= depth - r,
+            Vessel::Prism { width, depth, .. } => {
+                x.x >= r && x.x <= width - r && x.y >= r && x.y <= depth - r
+            }
             _ => {
                 let rv = self.radius().unwrap();
                 (x.x * x.x + x.y * x.y).sqrt() <= rv - r
@@ -118,21 +142,68 @@ impl Vessel {
     pub fn walls(&self, material: LinearMaterial) -> Vec<Wall> {
         let h = self.height();
         let mut walls = vec![
-            Wall::new(wall_names::BOTTOM, WallShape::Plane { point: Vec3::ZERO, normal: Vec3::Z }, material),
-            Wall::new(wall_names::TOP, WallShape::Plane { point: Vec3::new(0.0, 0.0, h), normal: -Vec3::Z }, material),
+            Wall::new(
+                wall_names::BOTTOM,
+                WallShape::Plane {
+                    point: Vec3::ZERO,
+                    normal: Vec3::Z,
+                },
+                material,
+            ),
+            Wall::new(
+                wall_names::TOP,
+                WallShape::Plane {
+                    point: Vec3::new(0.0, 0.0, h),
+                    normal: -Vec3::Z,
+                },
+                material,
+            ),
         ];
         match *self {
             Vessel::Prism { width, depth, .. } => {
-                walls.push(Wall::new("x-", WallShape::Plane { point: Vec3::ZERO, normal: Vec3::X }, material));
-                walls.push(Wall::new("x+", WallShape::Plane { point: Vec3::new(width, 0.0, 0.0), normal: -Vec3::X }, material));
-                walls.push(Wall::new("y-", WallShape::Plane { point: Vec3::ZERO, normal: Vec3::Y }, material));
-                walls.push(Wall::new("y+", WallShape::Plane { point: Vec3::new(0.0, depth, 0.0), normal: -Vec3::Y }, material));
+                walls.push(Wall::new(
+                    "x-",
+                    WallShape::Plane {
+                        point: Vec3::ZERO,
+                        normal: Vec3::X,
+                    },
+                    material,
+                ));
+                walls.push(Wall::new(
+                    "x+",
+                    WallShape::Plane {
+                        point: Vec3::new(width, 0.0, 0.0),
+                        normal: -Vec3::X,
+                    },
+                    material,
+                ));
+                walls.push(Wall::new(
+                    "y-",
+                    WallShape::Plane {
+                        point: Vec3::ZERO,
+                        normal: Vec3::Y,
+                    },
+                    material,
+                ));
+                walls.push(Wall::new(
+                    "y+",
+                    WallShape::Plane {
+                        point: Vec3::new(0.0, depth, 0.0),
+                        normal: -Vec3::Y,
+                    },
+                    material,
+                ));
             }
             _ => {
                 let r = self.radius().unwrap();
                 walls.push(Wall::new(
                     wall_names::LATERAL,
-                    WallShape::Cylinder { axis: Vec3::ZERO, radius: r, z_min: -h, z_max: 2.0 * h },
+                    WallShape::Cylinder {
+                        axis: Vec3::ZERO,
+                        radius: r,
+                        z_min: -h,
+                        z_max: 2.0 * h,
+                    },
                     material,
                 ));
             }

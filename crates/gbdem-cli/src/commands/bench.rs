@@ -15,7 +15,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         return Err(input("--particles must be at least 100"));
     }
     if !(0.0..=1.0).contains(&args.joints) {
-        return Err(input(format!("--joints must lie in [0, 1], got {}", args.joints)));
+        return Err(input(format!(
+            "--joints must lie in [0, 1], got {}",
+            args.joints
+        )));
     }
     if args.joints > 0.0 && !args.bonded {
         return Err(input("--joints needs --bonded"));

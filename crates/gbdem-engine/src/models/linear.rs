@@ -58,10 +58,24 @@ pub fn update(k: &Kinematics, p: &LinearParams, shear: &mut Vec3) -> LinearForce
         return LinearForce::ZERO;
     }
     let normal = -p.kn * k.gap;
-    let carried = k.carry(*shear);
+    // a zero shear force needs no rotation (new contacts, frictionless contacts)
+    let carried = if *shear == Vec3::ZERO {
+        Vec3::ZERO
+    } else {
+        k.carry(*shear)
+    };
     let dus = k.du_shear();
-    let trial = carried - dus * p.ks;
     let limit = p.fric * normal;
+    if limit == 0.0 {
+        // frictionless: no shear force; whatever shear spring energy there was is dissipated
+        *shear = Vec3::ZERO;
+        return LinearForce {
+            normal,
+            shear: Vec3::ZERO,
+            slip_energy: slip_dissipation(carried, Vec3::ZERO, dus, p.ks),
+        };
+    }
+    let trial = carried - dus * p.ks;
     let mag2 = trial.length_squared();
     let mut slip_energy = 0.0;
     let fs = if mag2 > limit * limit {

@@ -18,15 +18,15 @@ pub mod linear;
 pub mod parallel_bond;
 pub mod smooth_joint;
 
-use crate::math::{Vec3, project_to_plane, rotate_between, twist_in_plane};
+use crate::math::{Tilt, Vec3, project_to_plane, twist_in_plane};
 
 /// Relative motion of a contact during one step (physics.md §1.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kinematics {
     /// Unit contact normal now (from particle 1 to particle 2).
     pub n: Vec3,
-    /// Unit contact normal at the previous step.
-    pub n_old: Vec3,
+    /// Rotation of the contact normal during the step (from the previous normal to `n`).
+    pub tilt: Tilt,
     /// Gap = distance − (R1 + R2) (m); negative means overlap.
     pub gap: f64,
     /// Translational displacement increment of particle 2 relative to particle 1 at the
@@ -52,11 +52,11 @@ impl Kinematics {
     }
 
     /// Carry a stored tangent-plane vector (shear force, bending moment) onto the current
-    /// contact plane: exact tilt from `n_old` to `n`, then the twist about `n`, then a
+    /// contact plane: exact tilt from the previous normal to `n`, then the twist about `n`, then a
     /// projection that removes round-off drift (physics.md §1.5).
     #[inline(always)]
     pub fn carry(&self, v: Vec3) -> Vec3 {
-        let tilted = rotate_between(v, self.n_old, self.n);
+        let tilted = self.tilt.rotate(v);
         project_to_plane(twist_in_plane(tilted, self.n, self.twist), self.n)
     }
 }
