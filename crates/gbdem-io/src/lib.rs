@@ -4,6 +4,8 @@
 //! takes plain data (slices of `[f64; 3]`, `f64`, `i32`, strings) in the units its documentation
 //! names (usually mm, MPa, s); callers convert from engine units before calling.
 //!
+//! - [`config`]: material files (TOML, units in the key names): schema, presets, `--set`
+//!   overrides, validation and conversion into the SI types of the library crates.
 //! - [`atomic`]: crash-safe file writes (temporary file, sync, rename), used by every writer here.
 //! - [`checkpoint`]: versioned, checksummed binary container for any serde payload.
 //! - [`vtk`]: ParaView files: `.vtu` point clouds, `.vtp` discs, `.pvd` time collections.
@@ -16,6 +18,7 @@
 
 pub mod atomic;
 pub mod checkpoint;
+pub mod config;
 pub mod error;
 pub mod plot;
 pub mod table;

@@ -1,0 +1,673 @@
+//! The material-file schema: one serde struct per TOML section, units in the key names (mm, MPa,
+//! GPa, degrees, kg_m3, m_s).
+//!
+//! Every struct rejects unknown keys (`deny_unknown_fields`), so a misspelt key is an error
+//! naming its full path rather than a silently ignored line. Keys with a default may be left
+//! out; the default is given on each field. The choices the seed paper leaves open
+//! (physics.md §15, "ambiguity N") are ordinary keys with documented defaults.
+//!
+//! Range checks live in [`super::validate`], the conversion to SI in [`MaterialFile::resolve`].
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+/// A whole material file: a rock model, its specimens, the genesis and test settings, and the
+/// lab targets.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// Short name of the material, e.g. `"mudstone"` (used in reports and file names).
+    pub name: String,
+    /// Free-text description (default empty).
+    #[serde(default)]
+    pub description: String,
+    /// `[specimen]`: the test specimen, its `--quick` variant and the Brazilian disc.
+    pub specimen: SpecimenSection,
+    /// `[particles]`: ball diameters.
+    pub particles: ParticlesSection,
+    /// `[genesis]`: packing genesis settings (all keys have defaults).
+    #[serde(default)]
+    pub genesis: GenesisSection,
+    /// `[grains]`: grain structure settings (all keys have defaults).
+    #[serde(default)]
+    pub grains: GrainsSection,
+    /// `[minerals.<name>]`: the minerals, in the order they appear in the file. The position
+    /// is the mineral id (and material slot), so ids are stable for a given file.
+    #[serde(with = "ordered_minerals")]
+    pub minerals: Vec<(String, MineralSection)>,
+    /// `[interface]`: grain-boundary (inter-grain) parameters.
+    pub interface: InterfaceSection,
+    /// `[scatter]`: per-contact strength scatter (default none).
+    #[serde(default)]
+    pub scatter: ScatterSection,
+    /// `[platens]`: ball–wall contacts (all keys have defaults).
+    #[serde(default)]
+    pub platens: PlatensSection,
+    /// `[engine]`: time stepping and detection (all keys have defaults).
+    #[serde(default)]
+    pub engine: EngineSection,
+    /// `[loading]`: lab-test loading (all keys have defaults).
+    #[serde(default)]
+    pub loading: LoadingSection,
+    /// `[lab]`: the laboratory targets (all optional).
+    #[serde(default)]
+    pub lab: LabSection,
+    /// `[paper]`: the paper's own simulated values, for reports (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paper: Option<PaperSection>,
+    /// Where the file came from: its path as given, or `<preset NAME>`. Not a key of the
+    /// file; relative paths in the file (`lab.curve_csv`) are resolved against its folder.
+    #[serde(skip)]
+    pub origin: PathBuf,
+}
+
+/// Shape of a specimen (`shape` key).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Shape {
+    /// `"cylinder"`: needs `diameter_mm` and `height_mm`; axis along z.
+    Cylinder,
+    /// `"prism"`: needs `width_mm` (x), `depth_mm` (y) and `height_mm` (z).
+    Prism,
+    /// `"disc"`: needs `diameter_mm` and `thickness_mm` (a Brazilian disc).
+    Disc,
+}
+
+impl Shape {
+    /// The key's spelling in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Shape::Cylinder => "cylinder",
+            Shape::Prism => "prism",
+            Shape::Disc => "disc",
+        }
+    }
+}
+
+/// `[specimen]`: the test specimen (shape and size in mm), with two sub-tables.
+///
+/// Only the dimension keys of the chosen shape may be given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecimenSection {
+    /// `"cylinder"`, `"prism"` or `"disc"`.
+    pub shape: Shape,
+    /// Diameter (mm), cylinder and disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_mm: Option<f64>,
+    /// Height along the loading axis z (mm), cylinder and prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_mm: Option<f64>,
+    /// Size along x (mm), prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_mm: Option<f64>,
+    /// Size along y (mm), prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_mm: Option<f64>,
+    /// Thickness (mm), disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_mm: Option<f64>,
+    /// `[specimen.quick]`: the `--quick` specimen, same keys as `[specimen]` (without
+    /// sub-tables). If the table is given it must be complete; if it is left out the quick
+    /// specimen is a 20 × 40 mm cylinder.
+    #[serde(default = "VesselSpec::quick_default")]
+    pub quick: VesselSpec,
+    /// `[specimen.brazilian]`: the Brazilian disc (defaults 50 × 25 mm, quick 20 × 10 mm).
+    #[serde(default)]
+    pub brazilian: BrazilianSection,
+}
+
+impl SpecimenSection {
+    /// The main specimen's shape and dimensions alone.
+    pub fn vessel_spec(&self) -> VesselSpec {
+        VesselSpec {
+            shape: self.shape,
+            diameter_mm: self.diameter_mm,
+            height_mm: self.height_mm,
+            width_mm: self.width_mm,
+            depth_mm: self.depth_mm,
+            thickness_mm: self.thickness_mm,
+        }
+    }
+}
+
+/// A specimen shape and its dimensions (mm); the `[specimen.quick]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VesselSpec {
+    /// `"cylinder"`, `"prism"` or `"disc"`.
+    pub shape: Shape,
+    /// Diameter (mm), cylinder and disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_mm: Option<f64>,
+    /// Height along z (mm), cylinder and prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_mm: Option<f64>,
+    /// Size along x (mm), prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_mm: Option<f64>,
+    /// Size along y (mm), prism.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_mm: Option<f64>,
+    /// Thickness (mm), disc.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_mm: Option<f64>,
+}
+
+impl VesselSpec {
+    /// A cylinder of `diameter_mm` × `height_mm`.
+    pub fn cylinder(diameter_mm: f64, height_mm: f64) -> Self {
+        Self {
+            shape: Shape::Cylinder,
+            diameter_mm: Some(diameter_mm),
+            height_mm: Some(height_mm),
+            width_mm: None,
+            depth_mm: None,
+            thickness_mm: None,
+        }
+    }
+
+    /// The default `--quick` specimen: a 20 × 40 mm cylinder.
+    pub fn quick_default() -> Self {
+        Self::cylinder(20.0, 40.0)
+    }
+}
+
+/// `[specimen.brazilian]`: the Brazilian disc and its `--quick` variant (mm).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BrazilianSection {
+    /// Disc diameter (mm), default 50.
+    pub diameter_mm: f64,
+    /// Disc thickness (mm), default 25.
+    pub thickness_mm: f64,
+    /// `--quick` disc diameter (mm), default 20.
+    pub quick_diameter_mm: f64,
+    /// `--quick` disc thickness (mm), default 10.
+    pub quick_thickness_mm: f64,
+}
+
+impl Default for BrazilianSection {
+    fn default() -> Self {
+        Self {
+            diameter_mm: 50.0,
+            thickness_mm: 25.0,
+            quick_diameter_mm: 20.0,
+            quick_thickness_mm: 10.0,
+        }
+    }
+}
+
+/// How ball diameters are distributed between the bounds (`size_distribution` key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SizeDistributionKind {
+    /// `"uniform-number"`: uniform by number (PFC `ball distribute`), the default.
+    #[default]
+    UniformNumber,
+    /// `"uniform-volume"`: uniform by volume (number density ∝ d⁻³).
+    UniformVolume,
+}
+
+/// `[particles]`: ball diameters (mm).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticlesSection {
+    /// Smallest ball diameter (mm), required.
+    pub diameter_min_mm: f64,
+    /// Largest ball diameter (mm), required; ≥ `diameter_min_mm`.
+    pub diameter_max_mm: f64,
+    /// `"uniform-number"` (default) or `"uniform-volume"`; the paper does not say which.
+    #[serde(default)]
+    pub size_distribution: SizeDistributionKind,
+}
+
+/// `[genesis]`: the packing genesis (physics.md §7). The genesis contact modulus, stiffness
+/// ratio and density are the volume-fraction-weighted means over the minerals; the wall modulus
+/// is `platens.emod_gpa`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GenesisSection {
+    /// Target porosity at full radii, in (0, 1); default 0.38.
+    pub porosity: f64,
+    /// Radius factor at placement, in (0, 1]; default 0.6.
+    pub initial_radius_factor: f64,
+    /// Radius-expansion stages; default 30.
+    pub expansion_stages: usize,
+    /// Steps cycled after each expansion stage; default 40.
+    pub steps_per_stage: u64,
+    /// Mechanical ratio at which a relaxation counts as converged; default 0.01.
+    pub equilibrium_ratio: f64,
+    /// Largest number of steps of a relaxation or servo phase; default 3000.
+    pub max_phase_steps: u64,
+    /// Isotropic stress installed by the vessel-wall servo (MPa); default 0.1.
+    pub isotropic_stress_mpa: f64,
+    /// Relative tolerance on the wall stresses; default 0.05.
+    pub stress_tolerance: f64,
+    /// Contacts a particle needs not to be a floater; default 3.
+    pub min_contacts: u32,
+    /// Largest number of floater-elimination rounds; default 3.
+    pub floater_rounds: usize,
+    /// Largest total radius growth factor of a floater, ≥ 1; default 1.25.
+    pub floater_growth_cap: f64,
+    /// Local damping during genesis, in [0, 1); default 0.7.
+    pub damping: f64,
+    /// Contacts with a gap up to this are cemented (mm); default 0.
+    pub install_gap_mm: f64,
+    /// Seed of every random choice of the genesis and the grain structure; default 1.
+    pub seed: u64,
+}
+
+impl Default for GenesisSection {
+    fn default() -> Self {
+        Self {
+            porosity: 0.38,
+            initial_radius_factor: 0.6,
+            expansion_stages: 30,
+            steps_per_stage: 40,
+            equilibrium_ratio: 0.01,
+            max_phase_steps: 3000,
+            isotropic_stress_mpa: 0.1,
+            stress_tolerance: 0.05,
+            min_contacts: 3,
+            floater_rounds: 3,
+            floater_growth_cap: 1.25,
+            damping: 0.7,
+            install_gap_mm: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// How grains are sized (`grains.sizing` key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GrainSizingKind {
+    /// `"crystal-size"`: from each mineral's crystal-size distribution (default).
+    #[default]
+    CrystalSize,
+    /// `"count"`: `grains.count` grains in total.
+    Count,
+}
+
+/// Which tessellation cuts the grains (`grains.tessellation` key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TessellationKind {
+    /// `"laguerre"`: power diagram weighted by the crystal sizes (default).
+    #[default]
+    Laguerre,
+    /// `"voronoi"`: plain Voronoi.
+    Voronoi,
+}
+
+/// What cements grain boundaries (`grains.boundary` key, physics.md §15 ambiguity 1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryKind {
+    /// `"smooth-joint"`: smooth joints with the interface parameters (default).
+    #[default]
+    SmoothJoint,
+    /// `"parallel-bond"`: parallel bonds with the interface parameters.
+    ParallelBond,
+}
+
+/// `[grains]`: the grain structure.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GrainsSection {
+    /// `"crystal-size"` (default) or `"count"`.
+    pub sizing: GrainSizingKind,
+    /// Total number of grains, required (≥ 1) with `sizing = "count"`, ignored otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// `"laguerre"` (default) or `"voronoi"`.
+    pub tessellation: TessellationKind,
+    /// `"smooth-joint"` (default) or `"parallel-bond"` (ambiguity 1).
+    pub boundary: BoundaryKind,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn zero() -> f64 {
+    0.0
+}
+
+/// `[minerals.<name>]`: one mineral. Inside its grains, contacts are linear + parallel bond
+/// with these parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MineralSection {
+    /// Volume fraction, in (0, 1]; the fractions of all minerals sum to 1 ± 0.001.
+    pub fraction: f64,
+    /// Mean crystal (grain) diameter (mm).
+    pub crystal_size_mm: f64,
+    /// Half-range of the crystal diameter (mm), ≥ 0: the paper's "± 1" read as a uniform
+    /// distribution on mean ± half-range (physics.md §15, crystal-size row).
+    pub crystal_size_half_range_mm: f64,
+    /// Ball density (kg/m³).
+    pub density_kg_m3: f64,
+    /// Linear contact modulus E* (GPa).
+    pub emod_gpa: f64,
+    /// Linear stiffness ratio κ* = kn/ks.
+    pub kratio: f64,
+    /// Friction coefficient μ of the linear part, ≥ 0; default tan(`pb_fa_deg`)
+    /// (ambiguity 2: the table's friction angle is used for strength and residual friction).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fric: Option<f64>,
+    /// Parallel-bond modulus Ē* (GPa).
+    pub pb_emod_gpa: f64,
+    /// Parallel-bond stiffness ratio κ̄*.
+    pub pb_kratio: f64,
+    /// Parallel-bond tensile strength σ̄c (MPa), ≥ 0.
+    pub pb_ten_mpa: f64,
+    /// Parallel-bond cohesion c̄ (MPa), ≥ 0.
+    pub pb_coh_mpa: f64,
+    /// Parallel-bond friction angle φ̄ (degrees), in [0, 90).
+    pub pb_fa_deg: f64,
+    /// Parallel-bond radius multiplier λ̄, > 0; default 1.
+    #[serde(default = "one")]
+    pub pb_rmul: f64,
+    /// Parallel-bond moment-contribution factor β̄, in [0, 1]; default 1.
+    #[serde(default = "one")]
+    pub pb_mcf: f64,
+    /// Plot colour: a name (`red`, `purple`, `yellow`, `black`, `blue`, `orange`, `green`,
+    /// `brown`, `grey`/`gray`, `pink`, `olive`, `cyan`, `white`) or `#rrggbb`; default the
+    /// next house palette colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<String>,
+}
+
+/// How the smooth-joint stiffness follows from the interface moduli (`sj_stiffness_rule`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StiffnessRuleKind {
+    /// `"sum-of-moduli"`: sj_kn = (E* + Ē*)/(R1 + R2) (default).
+    #[default]
+    SumOfModuli,
+    /// `"bond-modulus"`: sj_kn = Ē*/(R1 + R2).
+    BondModulus,
+}
+
+/// Where the smooth-joint normal comes from (`joint_normal`, ambiguity 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointNormalKind {
+    /// `"facet"`: the Laguerre facet between the two grains (default).
+    #[default]
+    Facet,
+    /// `"contact"`: the contact normal at installation.
+    Contact,
+}
+
+/// `[interface]`: grain-boundary parameters, used by smooth joints (default) or by parallel
+/// bonds (`grains.boundary = "parallel-bond"`), and by contacts that form between grains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceSection {
+    /// Linear contact modulus E* (GPa).
+    pub emod_gpa: f64,
+    /// Bond modulus Ē* (GPa); with `sj_stiffness_rule` it sets the joint stiffness.
+    pub pb_emod_gpa: f64,
+    /// Linear stiffness ratio κ*.
+    pub kratio: f64,
+    /// Bond (and smooth-joint) stiffness ratio κ̄* = kn/ks.
+    pub pb_kratio: f64,
+    /// Tensile strength (MPa), ≥ 0.
+    pub ten_mpa: f64,
+    /// Cohesion (MPa), ≥ 0.
+    pub coh_mpa: f64,
+    /// Friction angle of the strength envelope (degrees), in [0, 90).
+    pub fa_deg: f64,
+    /// Friction coefficient of unbonded joints and linear contacts, ≥ 0; default tan(`fa_deg`)
+    /// (ambiguity 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fric: Option<f64>,
+    /// Smooth-joint dilation angle ψ (degrees), in [0, 90); default 0.
+    #[serde(default = "zero")]
+    pub dilation_deg: f64,
+    /// Radius multiplier, > 0; default 1.
+    #[serde(default = "one")]
+    pub rmul: f64,
+    /// Moment-contribution factor (parallel-bond option), in [0, 1]; default 1.
+    #[serde(default = "one")]
+    pub mcf: f64,
+    /// `"sum-of-moduli"` (default) or `"bond-modulus"` (ambiguity 1, option b).
+    #[serde(default)]
+    pub sj_stiffness_rule: StiffnessRuleKind,
+    /// `"facet"` (default) or `"contact"` (ambiguity 5).
+    #[serde(default)]
+    pub joint_normal: JointNormalKind,
+}
+
+/// Scatter distribution (`scatter.distribution`, ambiguity 3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ScatterKind {
+    /// `"none"`: deterministic strengths (default).
+    #[default]
+    None,
+    /// `"weibull"`: Weibull factors with `weibull_modulus`, mean 1.
+    Weibull,
+    /// `"normal"`: factors 1 + `normal_cov`·N(0, 1), truncated at 0.05.
+    Normal,
+}
+
+/// `[scatter]`: per-contact strength scatter (ambiguity 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScatterSection {
+    /// `"none"` (default), `"weibull"` or `"normal"`.
+    pub distribution: ScatterKind,
+    /// Weibull modulus (shape), > 0; default 6.
+    pub weibull_modulus: f64,
+    /// Coefficient of variation of the normal scatter, ≥ 0; default 0.1.
+    pub normal_cov: f64,
+    /// Whether the factor also multiplies bond stiffnesses; default false.
+    pub stiffness: bool,
+}
+
+impl Default for ScatterSection {
+    fn default() -> Self {
+        Self {
+            distribution: ScatterKind::None,
+            weibull_modulus: 6.0,
+            normal_cov: 0.1,
+            stiffness: false,
+        }
+    }
+}
+
+/// `[platens]`: ball–wall contacts of every wall (ambiguity 6: not in the paper).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlatensSection {
+    /// Ball–wall contact modulus (GPa), kn = π R E*; default 1.5.
+    pub emod_gpa: f64,
+    /// Ball–wall stiffness ratio; default 1.
+    pub kratio: f64,
+    /// Ball–wall friction coefficient, ≥ 0; default 0 (frictionless platens).
+    pub fric: f64,
+}
+
+impl Default for PlatensSection {
+    fn default() -> Self {
+        Self {
+            emod_gpa: 1.5,
+            kratio: 1.0,
+            fric: 0.0,
+        }
+    }
+}
+
+/// `[engine]`: time stepping and contact detection.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineSection {
+    /// Local damping α of the tests, in [0, 1); default 0.7 (ambiguity 7).
+    pub damping: f64,
+    /// Time-step safety factor, in (0, 1]; default 0.8.
+    pub timestep_safety: f64,
+    /// Neighbour-list skin (mm), > 0; default 0.03.
+    pub skin_mm: f64,
+}
+
+impl Default for EngineSection {
+    fn default() -> Self {
+        Self {
+            damping: 0.7,
+            timestep_safety: 0.8,
+            skin_mm: 0.03,
+        }
+    }
+}
+
+/// What the platen speed refers to (`loading.speed_applies_to`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedAppliesTo {
+    /// `"each-platen"`: each of the two platens moves at the speed (default).
+    #[default]
+    EachPlaten,
+    /// `"total"`: the platens close at the speed, each moving at half of it.
+    Total,
+}
+
+/// `[loading]`: how the lab tests load the specimen.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LoadingSection {
+    /// Platen speed (m/s), > 0; default 0.05 (the paper's value).
+    pub platen_speed_m_s: f64,
+    /// `"each-platen"` (default) or `"total"`: the paper does not say.
+    pub speed_applies_to: SpeedAppliesTo,
+    /// A test stops once the stress has fallen below this fraction of the peak, in (0, 1);
+    /// default 0.7.
+    pub post_peak_fraction: f64,
+    /// A test stops at this axial strain at the latest, in (0, 1); default 0.03.
+    pub max_axial_strain: f64,
+    /// Confining stresses of the triaxial series (MPa), each ≥ 0, at least one; default
+    /// [1, 2, 4].
+    pub confinement_mpa: Vec<f64>,
+    /// Relaxation factor α of the confining servo, in (0, 1]; default 0.5.
+    pub servo_alpha: f64,
+    /// Steps between two history records, ≥ 1; default 200.
+    pub history_interval_steps: u64,
+    /// Steps of relaxation before loading (e.g. after confining); default 2000.
+    pub relax_steps: u64,
+}
+
+impl Default for LoadingSection {
+    fn default() -> Self {
+        Self {
+            platen_speed_m_s: 0.05,
+            speed_applies_to: SpeedAppliesTo::EachPlaten,
+            post_peak_fraction: 0.7,
+            max_axial_strain: 0.03,
+            confinement_mpa: vec![1.0, 2.0, 4.0],
+            servo_alpha: 0.5,
+            history_interval_steps: 200,
+            relax_steps: 2000,
+        }
+    }
+}
+
+/// `[lab]`: the laboratory targets; every key is optional.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LabSection {
+    /// Uniaxial compressive strength (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ucs_mpa: Option<f64>,
+    /// (Brazilian) tensile strength (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tensile_strength_mpa: Option<f64>,
+    /// Young's modulus (GPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub young_gpa: Option<f64>,
+    /// Poisson's ratio, in (−1, 0.5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// Mohr–Coulomb cohesion (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cohesion_mpa: Option<f64>,
+    /// Mohr–Coulomb friction angle (degrees), in [0, 90).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_angle_deg: Option<f64>,
+    /// Lab stress–strain curve, a two-column CSV; a relative path is relative to the folder of
+    /// the material file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub curve_csv: Option<String>,
+}
+
+/// `[paper]`: the paper's own simulated values, same keys as `[lab]` without `curve_csv`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PaperSection {
+    /// Uniaxial compressive strength (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ucs_mpa: Option<f64>,
+    /// (Brazilian) tensile strength (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tensile_strength_mpa: Option<f64>,
+    /// Young's modulus (GPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub young_gpa: Option<f64>,
+    /// Poisson's ratio, in (−1, 0.5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// Mohr–Coulomb cohesion (MPa).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cohesion_mpa: Option<f64>,
+    /// Mohr–Coulomb friction angle (degrees), in [0, 90).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_angle_deg: Option<f64>,
+}
+
+/// Serde for `[minerals.<name>]` as an ordered `Vec<(name, section)>`: the map is read in the
+/// order the deserializer yields it (file order, `toml`'s `preserve_order`), and written in
+/// the order of the vector.
+mod ordered_minerals {
+    use std::fmt;
+
+    use serde::de::{MapAccess, Visitor};
+    use serde::ser::SerializeMap;
+    use serde::{Deserializer, Serializer};
+
+    use super::MineralSection;
+
+    pub fn serialize<S: Serializer>(
+        v: &[(String, MineralSection)],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(v.len()))?;
+        for (name, spec) in v {
+            map.serialize_entry(name, spec)?;
+        }
+        map.end()
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<(String, MineralSection)>, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Vec<(String, MineralSection)>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a table of minerals")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some(name) = map.next_key::<String>()? {
+                    let spec = map.next_value::<MineralSection>()?;
+                    out.push((name, spec));
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
