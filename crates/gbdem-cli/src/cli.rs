@@ -1,5 +1,7 @@
 //! Command-line definition (clap derive). Units are in the flag names.
 
+use std::path::PathBuf;
+
 use clap::{Args, Parser, Subcommand};
 
 /// gbdem: grain-based discrete-element simulation of rock.
@@ -17,8 +19,112 @@ pub struct Cli {
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Print a built-in material file (or list them).
+    Preset(PresetArgs),
+    /// Validate a material file without running anything.
+    Check(CheckArgs),
+    /// Generate a specimen: packing, mineral grains, bonds and joints.
+    Specimen(SpecimenArgs),
+    /// Uniaxial compression test.
+    Ucs(LabArgs),
+    /// Brazilian (diametral compression) test.
+    Brazilian(LabArgs),
+    /// Triaxial compression tests at the confining stresses of the list.
+    Triaxial(TriaxialArgs),
+    /// UCS, Brazilian and triaxial tests, with a Table-1 comparison against the lab targets.
+    Characterize(TriaxialArgs),
     /// Time the engine on a dense random packing and report contact-steps per second.
     Bench(BenchArgs),
+}
+
+/// Options of `gbdem preset`.
+#[derive(Debug, Args)]
+pub struct PresetArgs {
+    /// Preset name (default: list the presets).
+    pub name: Option<String>,
+}
+
+/// Options of `gbdem check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Material file to validate.
+    pub file: PathBuf,
+    /// Overrides `key.path=value` applied before validation.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Which material model to use (every command that builds a specimen takes these).
+#[derive(Debug, Args, Clone)]
+pub struct ModelArgs {
+    /// Built-in material file.
+    #[arg(long, default_value = "mudstone", conflicts_with = "config")]
+    pub preset: String,
+    /// Material file (TOML) instead of a preset.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override a key of the material file: `--set minerals.clay.pb_ten_mpa=8` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// The same model in the small `[specimen.quick]` specimen (a 20 × 40 mm cylinder).
+    #[arg(long)]
+    pub quick: bool,
+    /// Seed of the genesis (default: `genesis.seed` of the material file).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Output options.
+#[derive(Debug, Args, Clone)]
+pub struct OutArgs {
+    /// Output folder (must not exist yet, or be empty).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Options of `gbdem specimen`.
+#[derive(Debug, Args)]
+pub struct SpecimenArgs {
+    /// Material model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Output.
+    #[command(flatten)]
+    pub out: OutArgs,
+    /// Generate the Brazilian disc instead of the main specimen.
+    #[arg(long)]
+    pub disc: bool,
+}
+
+/// Options of `gbdem ucs` and `gbdem brazilian`.
+#[derive(Debug, Args)]
+pub struct LabArgs {
+    /// Material model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Output.
+    #[command(flatten)]
+    pub out: OutArgs,
+    /// Reuse a specimen made by `gbdem specimen` (its folder).
+    #[arg(long)]
+    pub specimen: Option<PathBuf>,
+    /// Continue an interrupted run from its folder.
+    #[arg(long, conflicts_with_all = ["specimen", "out"])]
+    pub resume: Option<PathBuf>,
+}
+
+/// Options of `gbdem triaxial` and `gbdem characterize`.
+#[derive(Debug, Args)]
+pub struct TriaxialArgs {
+    /// Shared lab options.
+    #[command(flatten)]
+    pub lab: LabArgs,
+    /// Confining stresses (MPa), comma-separated (default: `loading.confinement_mpa`).
+    #[arg(long, value_delimiter = ',')]
+    pub confinement_mpa: Option<Vec<f64>>,
 }
 
 /// Options of `gbdem bench`.

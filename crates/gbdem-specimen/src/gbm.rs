@@ -15,7 +15,7 @@
 
 use gbdem_engine::models::parallel_bond::BondParams;
 use gbdem_engine::models::smooth_joint::JointParams;
-use gbdem_engine::{BondSpec, LinearMaterial, MaterialTable, Vec3, World};
+use gbdem_engine::{BondSpec, LinearMaterial, MaterialTable, World};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -423,7 +423,6 @@ pub fn assemble(
     if let Some(e) = error {
         return Err(e.into());
     }
-    let _ = Vec3::ZERO;
     Ok((
         GbmReport {
             grains: structure.stats.clone(),

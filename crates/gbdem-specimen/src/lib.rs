@@ -9,8 +9,10 @@ pub mod error;
 pub mod gbm;
 pub mod grains;
 pub mod packing;
+pub mod specimen;
 pub mod vessel;
 
 pub use error::SpecimenError;
 pub use packing::{PackingParams, PackingReport, SizeDistribution, make_packing};
+pub use specimen::{EngineSettings, Specimen, make_specimen};
 pub use vessel::Vessel;

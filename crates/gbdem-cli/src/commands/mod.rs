@@ -1,12 +1,27 @@
 //! One module per command.
 
 mod bench;
+mod check;
+pub mod common;
+pub mod lab;
+pub mod outputs;
+mod preset;
+pub mod specimen;
+
+use gbdem_lab::TestKind;
 
 use crate::cli::Command;
 
 /// Run a command.
 pub fn run(command: Command) -> anyhow::Result<()> {
     match command {
+        Command::Preset(args) => preset::run(&args),
+        Command::Check(args) => check::run(&args),
+        Command::Specimen(args) => specimen::run(&args),
+        Command::Ucs(args) => lab::single(&args, TestKind::Ucs),
+        Command::Brazilian(args) => lab::single(&args, TestKind::Brazilian),
+        Command::Triaxial(args) => lab::triaxial(&args),
+        Command::Characterize(args) => lab::characterize(&args),
         Command::Bench(args) => bench::run(&args),
     }
 }

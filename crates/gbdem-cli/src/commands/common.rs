@@ -1,0 +1,100 @@
+//! What the commands share: loading the material model, preparing the output folder, writing
+//! JSON, and turning library errors into the right exit code.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use gbdem_io::config::{MaterialFile, ResolvedConfig};
+
+use crate::cli::ModelArgs;
+use crate::exit::input;
+
+/// The material model of a run: the (overridden) file text and its SI resolution.
+pub struct Model {
+    /// The file after `--set`, as written into the run folder.
+    pub text: String,
+    /// The resolved configuration (quick variant applied when asked).
+    pub config: ResolvedConfig,
+    /// Seed of the genesis.
+    pub seed: u64,
+    /// Short name for default folder names.
+    pub name: String,
+}
+
+/// Load, override, validate and resolve the material model. Every error is an input error
+/// (exit code 2) that names the file and the key.
+pub fn load_model(args: &ModelArgs) -> Result<Model> {
+    let file = match &args.config {
+        Some(path) => MaterialFile::load_with_overrides(path, &args.set),
+        None => MaterialFile::preset(&args.preset).and_then(|f| f.with_overrides(&args.set)),
+    }
+    .map_err(|e| input(e.to_string()))?;
+    let config = file
+        .resolve_with(args.quick)
+        .map_err(|e| input(e.to_string()))?;
+    let text = file.to_toml_string().map_err(|e| input(e.to_string()))?;
+    let seed = args.seed.unwrap_or(config.seed);
+    let mut name = config.name.clone();
+    if args.quick {
+        name.push_str("-quick");
+    }
+    Ok(Model {
+        text,
+        config,
+        seed,
+        name,
+    })
+}
+
+/// Create the output folder: `out`, or `runs/<default>`; it must not exist or be empty.
+pub fn prepare_out(out: &Option<PathBuf>, default: &str) -> Result<PathBuf> {
+    let dir = out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(default));
+    if dir.exists() {
+        let non_empty = std::fs::read_dir(&dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .next()
+            .is_some();
+        if non_empty {
+            return Err(input(format!(
+                "{}: the output folder exists and is not empty; choose another --out, or continue an interrupted run with --resume {}",
+                dir.display(),
+                dir.display()
+            )));
+        }
+    }
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    Ok(dir)
+}
+
+/// Write `value` as pretty JSON to `path` atomically.
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value)? + "\n";
+    gbdem_io::atomic::write_atomic(path, text.as_bytes())?;
+    Ok(())
+}
+
+/// The gbdem version string.
+pub fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+/// Map a library error: input errors (naming a key) get exit code 2.
+pub fn lab_error(e: gbdem_lab::LabError) -> anyhow::Error {
+    match e {
+        gbdem_lab::LabError::Invalid { .. } | gbdem_lab::LabError::Specimen(_) => {
+            input(e.to_string())
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+/// Map a specimen error: input errors get exit code 2.
+pub fn specimen_error(e: gbdem_specimen::SpecimenError) -> anyhow::Error {
+    match e {
+        gbdem_specimen::SpecimenError::Invalid { .. }
+        | gbdem_specimen::SpecimenError::Grains(_) => input(e.to_string()),
+        other => anyhow::Error::new(other),
+    }
+}

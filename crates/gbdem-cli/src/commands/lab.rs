@@ -1,0 +1,467 @@
+//! `gbdem ucs`, `gbdem brazilian`, `gbdem triaxial`, `gbdem characterize`: lab tests with
+//! progress, periodic checkpoints, Ctrl-C handling, resume, and the run folder's outputs.
+
+use std::io::{Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use gbdem_analysis::stress_strain::ThresholdConfig;
+use gbdem_lab::summary::{LabSummary, summarize};
+use gbdem_lab::{LabRun, LoadingParams, TestKind};
+use gbdem_specimen::Specimen;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::cli::{LabArgs, TriaxialArgs};
+use crate::commands::common::{Model, lab_error, load_model, prepare_out, version, write_json};
+use crate::commands::{outputs, specimen};
+use crate::exit::input;
+
+/// Checkpoint file of a run folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint.gbdem";
+/// Checkpoint kind of a lab run.
+pub const RUN_KIND: &str = "lab-run";
+/// Positions of the particles at every history row (f32 x, y, z per particle).
+pub const FRAMES_FILE: &str = "frames.bin";
+/// Seconds of wall time between periodic checkpoints.
+const CHECKPOINT_SECONDS: f64 = 120.0;
+
+/// Everything needed to continue a lab run.
+#[derive(Serialize, Deserialize)]
+pub struct RunState {
+    /// The run.
+    pub run: LabRun,
+    /// The material file of the run.
+    pub material: String,
+    /// Whether `--quick` was given.
+    pub quick: bool,
+    /// Seed.
+    pub seed: u64,
+    /// Frames written to frames.bin so far.
+    pub frames: u64,
+    /// The specimen part of summary.json (JSON text).
+    pub specimen_summary: String,
+    /// Wall seconds spent before the last checkpoint.
+    pub wall_seconds: f64,
+}
+
+/// The plan of a command, written as `run.json` so `--resume` can redo it.
+#[derive(Serialize, Deserialize)]
+struct Plan {
+    command: String,
+    material: String,
+    quick: bool,
+    seed: u64,
+    confinements_mpa: Vec<f64>,
+    specimen: Option<PathBuf>,
+}
+
+fn loading(model: &Model) -> LoadingParams {
+    let l = &model.config.loading;
+    LoadingParams {
+        platen_speed: l.platen_speed,
+        post_peak_fraction: l.post_peak_fraction,
+        max_axial_strain: l.max_axial_strain,
+        history_interval: l.history_interval,
+        relax_steps: l.relax_steps,
+        servo_alpha: l.servo_alpha,
+        ..LoadingParams::default()
+    }
+}
+
+/// Ctrl-C flag, installed once.
+fn interrupted() -> Arc<AtomicBool> {
+    static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+    FLAG.get_or_init(|| {
+        let f = Arc::new(AtomicBool::new(false));
+        let g = f.clone();
+        let _ = ctrlc::set_handler(move || g.store(true, Ordering::SeqCst));
+        f
+    })
+    .clone()
+}
+
+/// The model of a resumed plan.
+fn model_from_text(text: &str, quick: bool, seed: u64, origin: &Path) -> Result<Model> {
+    let file =
+        gbdem_io::config::MaterialFile::from_str(text, origin).map_err(|e| input(e.to_string()))?;
+    let config = file.resolve_with(quick).map_err(|e| input(e.to_string()))?;
+    let mut name = config.name.clone();
+    if quick {
+        name.push_str("-quick");
+    }
+    Ok(Model {
+        text: text.to_string(),
+        config,
+        seed,
+        name,
+    })
+}
+
+/// Where the specimen of a sub-run comes from.
+enum Source<'a> {
+    Reuse(&'a Path),
+    Generate,
+}
+
+/// Run (or resume, or skip when finished) one lab test in `dir`.
+fn run_one(
+    dir: &Path,
+    kind: TestKind,
+    model: &Model,
+    source: &Source,
+    quiet: bool,
+) -> Result<LabSummary> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let done_file = dir.join("lab_summary.json");
+    if done_file.exists() {
+        let text = std::fs::read_to_string(&done_file)?;
+        return Ok(serde_json::from_str(&text)?);
+    }
+    let ckpt = dir.join(CHECKPOINT_FILE);
+    let mut state: RunState = if ckpt.exists() {
+        gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(format!("{e}")))?
+    } else {
+        let t = Instant::now();
+        let spec: Specimen = match source {
+            Source::Reuse(path) => specimen::load(path)?,
+            Source::Generate => {
+                if !quiet {
+                    eprintln!(
+                        "{}: generating the {} specimen (seed {}) …",
+                        kind.name(),
+                        model.name,
+                        model.seed
+                    );
+                }
+                specimen::build(model, kind == TestKind::Brazilian)?
+            }
+        };
+        let specimen_summary = specimen::summary(&spec, model).to_string();
+        let run = LabRun::new(spec, kind, loading(model)).map_err(lab_error)?;
+        gbdem_io::atomic::write_atomic(dir.join("material.toml"), model.text.as_bytes())?;
+        RunState {
+            run,
+            material: model.text.clone(),
+            quick: model.config.quick,
+            seed: model.seed,
+            frames: 0,
+            specimen_summary,
+            wall_seconds: t.elapsed().as_secs_f64(),
+        }
+    };
+    drive(dir, &mut state, quiet)?;
+    let summary = summarize(&state.run, &ThresholdConfig::default());
+    outputs::write_lab_outputs(dir, &state, &summary, model)?;
+    gbdem_io::atomic::write_atomic(
+        &done_file,
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    Ok(summary)
+}
+
+/// Step the run to the end with progress, checkpoints, frames and Ctrl-C handling.
+fn drive(dir: &Path, state: &mut RunState, quiet: bool) -> Result<()> {
+    let stop = interrupted();
+    let frames_path = dir.join(FRAMES_FILE);
+    let mut frames = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&frames_path)
+        .with_context(|| format!("opening {}", frames_path.display()))?;
+    let frame_bytes = state.run.world.particles.len() as u64 * 12;
+    frames.set_len(state.frames * frame_bytes)?;
+    frames.seek(std::io::SeekFrom::End(0))?;
+    let max_strain = state.run.params.max_axial_strain;
+    let pb = crate::progress::bar(1000, quiet, state.run.kind.name());
+    let started = Instant::now();
+    let mut last_checkpoint = Instant::now();
+    let save = |state: &mut RunState, elapsed: f64| -> Result<()> {
+        let before = state.wall_seconds;
+        state.wall_seconds += elapsed;
+        let r = gbdem_io::checkpoint::save(dir.join(CHECKPOINT_FILE), RUN_KIND, version(), state);
+        state.wall_seconds = before;
+        r.context("writing the checkpoint")?;
+        Ok(())
+    };
+    loop {
+        let budget = state.run.steps_to_next_row().unwrap_or(500);
+        let rows = state.run.history.len();
+        match state.run.advance(budget) {
+            Ok(_) => {}
+            Err(e) => {
+                let fault = dir.join("fault.gbdem");
+                let _ = gbdem_io::checkpoint::save(&fault, RUN_KIND, version(), &*state);
+                return Err(lab_error(e)).with_context(|| {
+                    format!(
+                        "the run stopped; its state at the fault is in {}",
+                        fault.display()
+                    )
+                });
+            }
+        }
+        for _ in rows..state.run.history.len() {
+            let mut buf = Vec::with_capacity(frame_bytes as usize);
+            for p in &state.run.world.particles.pos {
+                for v in [p.x as f32, p.y as f32, p.z as f32] {
+                    buf.extend_from_slice(&v.to_le_bytes());
+                }
+            }
+            frames.write_all(&buf)?;
+            state.frames += 1;
+        }
+        if let Some(row) = state.run.history.last() {
+            pb.set_position(((row.axial_strain / max_strain) * 1000.0).clamp(0.0, 1000.0) as u64);
+            pb.set_message(format!(
+                "step {} strain {:.3}% stress {:.2} MPa cracks {}",
+                state.run.world.step_count(),
+                row.axial_strain * 100.0,
+                row.axial_stress * 1e-6,
+                row.cracks.total
+            ));
+        } else {
+            pb.set_message(format!(
+                "step {} ({:?})",
+                state.run.world.step_count(),
+                state.run.phase
+            ));
+        }
+        if state.run.is_done() {
+            break;
+        }
+        if stop.load(Ordering::SeqCst) {
+            frames.flush()?;
+            save(state, started.elapsed().as_secs_f64())?;
+            pb.finish_and_clear();
+            return Err(anyhow::anyhow!(
+                "interrupted at step {}; the state is saved: continue with --resume {}",
+                state.run.world.step_count(),
+                dir.parent()
+                    .filter(|p| p.join("run.json").exists())
+                    .unwrap_or(dir)
+                    .display()
+            ));
+        }
+        if last_checkpoint.elapsed().as_secs_f64() > CHECKPOINT_SECONDS {
+            frames.flush()?;
+            save(state, started.elapsed().as_secs_f64())?;
+            last_checkpoint = Instant::now();
+        }
+    }
+    frames.flush()?;
+    state.wall_seconds += started.elapsed().as_secs_f64();
+    pb.finish_and_clear();
+    gbdem_io::checkpoint::save(dir.join(CHECKPOINT_FILE), RUN_KIND, version(), &*state)
+        .context("writing the final state")?;
+    Ok(())
+}
+
+/// Start or resume a plan in its folder.
+fn start(
+    args: &LabArgs,
+    command: &str,
+    mut confinements: Vec<f64>,
+) -> Result<(PathBuf, Plan, Model)> {
+    if let Some(dir) = &args.resume {
+        let text = std::fs::read_to_string(dir.join("run.json")).map_err(|_| {
+            input(format!(
+                "{}: not a gbdem run folder (no run.json)",
+                dir.display()
+            ))
+        })?;
+        let plan: Plan = serde_json::from_str(&text)
+            .map_err(|e| input(format!("{}/run.json: {e}", dir.display())))?;
+        if plan.command != command {
+            return Err(input(format!(
+                "{}: this folder holds a `{}` run, not `{command}`",
+                dir.display(),
+                plan.command
+            )));
+        }
+        let model = model_from_text(
+            &plan.material,
+            plan.quick,
+            plan.seed,
+            &dir.join("material.toml"),
+        )?;
+        return Ok((dir.clone(), plan, model));
+    }
+    let model = load_model(&args.model)?;
+    if confinements.is_empty() && matches!(command, "triaxial" | "characterize") {
+        confinements = model
+            .config
+            .loading
+            .confinements
+            .iter()
+            .map(|c| c * 1e-6)
+            .collect();
+    }
+    if let Some(s) = &args.specimen {
+        specimen::load(s)?;
+    }
+    for &c in &confinements {
+        if !(c >= 0.0) {
+            return Err(input(format!(
+                "--confinement-mpa: confining stresses must be ≥ 0, got {c}"
+            )));
+        }
+    }
+    let dir = prepare_out(
+        &args.out.out,
+        &format!("{command}-{}-seed{}", model.name, model.seed),
+    )?;
+    let plan = Plan {
+        command: command.into(),
+        material: model.text.clone(),
+        quick: args.model.quick,
+        seed: model.seed,
+        confinements_mpa: confinements,
+        specimen: args.specimen.clone(),
+    };
+    gbdem_io::atomic::write_atomic(
+        dir.join("run.json"),
+        serde_json::to_string_pretty(&plan)?.as_bytes(),
+    )?;
+    Ok((dir, plan, model))
+}
+
+/// `gbdem ucs` and `gbdem brazilian`.
+pub fn single(args: &LabArgs, kind: TestKind) -> Result<()> {
+    let (dir, plan, model) = start(args, kind.name(), Vec::new())?;
+    let source = match &plan.specimen {
+        Some(p) => Source::Reuse(p),
+        None => Source::Generate,
+    };
+    let s = run_one(&dir, kind, &model, &source, args.out.quiet)?;
+    if !args.out.quiet {
+        print_single(&s, &dir);
+    }
+    Ok(())
+}
+
+fn print_single(s: &LabSummary, dir: &Path) {
+    let mpa = |v: f64| v * 1e-6;
+    match s.test.as_str() {
+        "brazilian" => eprintln!(
+            "tensile strength {:.3} MPa, {} cracks → {}",
+            mpa(s.peak_stress),
+            s.cracks.total,
+            dir.display()
+        ),
+        _ => eprintln!(
+            "peak {:.2} MPa at {:.3}% strain, E {:.2} GPa, ν {:.3}, {} cracks → {}",
+            mpa(s.peak_stress),
+            s.peak_axial_strain * 100.0,
+            s.young_tangent.unwrap_or(f64::NAN) * 1e-9,
+            s.poisson.unwrap_or(f64::NAN),
+            s.cracks.total,
+            dir.display()
+        ),
+    }
+}
+
+fn confinement_dir(dir: &Path, c_mpa: f64) -> PathBuf {
+    dir.join(format!("sigma3_{c_mpa}mpa"))
+}
+
+fn triaxial_series(
+    dir: &Path,
+    plan: &Plan,
+    model: &Model,
+    quiet: bool,
+) -> Result<(Vec<LabSummary>, serde_json::Value)> {
+    let source = match &plan.specimen {
+        Some(p) => Source::Reuse(p),
+        None => Source::Generate,
+    };
+    let mut out = Vec::new();
+    for &c in &plan.confinements_mpa {
+        let s = run_one(
+            &confinement_dir(dir, c),
+            TestKind::Triaxial {
+                confinement: c * 1e6,
+            },
+            model,
+            &source,
+            quiet,
+        )?;
+        out.push(s);
+    }
+    let s3: Vec<f64> = out.iter().map(|s| s.confinement.unwrap_or(0.0)).collect();
+    let s1: Vec<f64> = out.iter().map(|s| s.peak_stress).collect();
+    let fit = match gbdem_analysis::fit::mohr_coulomb_fit(&s3, &s1) {
+        Ok(f) => json!({
+            "cohesion_mpa": f.cohesion * 1e-6,
+            "friction_angle_deg": f.friction_angle_deg,
+            "r_squared": f.r_squared,
+            "intercept_mpa": f.intercept * 1e-6,
+            "slope": f.slope,
+            "points": f.n_points,
+            "fit_method": f.method,
+        }),
+        Err(e) => json!({"error": e.to_string()}),
+    };
+    Ok((out, fit))
+}
+
+/// `gbdem triaxial`.
+pub fn triaxial(args: &TriaxialArgs) -> Result<()> {
+    let confinements = confinement_list(args)?;
+    let (dir, plan, model) = start(&args.lab, "triaxial", confinements)?;
+    let (runs, fit) = triaxial_series(&dir, &plan, &model, args.lab.out.quiet)?;
+    let list: Vec<serde_json::Value> = runs
+        .iter()
+        .map(|s| json!({"confinement_mpa": s.confinement.unwrap_or(0.0) * 1e-6, "peak_sigma1_mpa": s.peak_stress * 1e-6, "young_gpa": s.young_tangent.map(|e| e * 1e-9), "cracks": s.cracks.total}))
+        .collect();
+    write_json(
+        &dir.join("summary.json"),
+        &json!({"test": "triaxial", "runs": list, "mohr_coulomb": fit, "seed": plan.seed, "gbdem_version": version()}),
+    )?;
+    if !args.lab.out.quiet {
+        eprintln!("Mohr–Coulomb: {fit} → {}", dir.display());
+    }
+    Ok(())
+}
+
+fn confinement_list(args: &TriaxialArgs) -> Result<Vec<f64>> {
+    match &args.confinement_mpa {
+        Some(list) if list.is_empty() => Err(input(
+            "--confinement-mpa: the list of confining stresses is empty",
+        )),
+        Some(list) => Ok(list.clone()),
+        None => Ok(Vec::new()),
+    }
+}
+
+/// `gbdem characterize`.
+pub fn characterize(args: &TriaxialArgs) -> Result<()> {
+    let confinements = confinement_list(args)?;
+    let (dir, plan, model) = start(&args.lab, "characterize", confinements)?;
+    let quiet = args.lab.out.quiet;
+    let source = match &plan.specimen {
+        Some(p) => Source::Reuse(p),
+        None => Source::Generate,
+    };
+    let ucs = run_one(&dir.join("ucs"), TestKind::Ucs, &model, &source, quiet)?;
+    let bts = run_one(
+        &dir.join("brazilian"),
+        TestKind::Brazilian,
+        &model,
+        &Source::Generate,
+        quiet,
+    )?;
+    let tri_dir = dir.join("triaxial");
+    let (runs, fit) = triaxial_series(&tri_dir, &plan, &model, quiet)?;
+    let table = outputs::table1(&ucs, &bts, &fit, &model);
+    outputs::write_table1(&dir, &table, &runs, &fit, &plan_seed(&plan))?;
+    println!("{}", outputs::table1_text(&table));
+    Ok(())
+}
+
+fn plan_seed(plan: &Plan) -> serde_json::Value {
+    json!({"seed": plan.seed, "quick": plan.quick, "confinements_mpa": plan.confinements_mpa})
+}

@@ -1,0 +1,422 @@
+//! The files a finished lab run leaves in its folder, and the Table-1 comparison.
+
+use std::io::Read;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use gbdem_engine::Vec3;
+use gbdem_io::plot::{StressStrainChart, stress_strain_chart};
+use gbdem_io::report::snapshot::{
+    ParticleFrame, SnapshotEntry, write_crack_discs, write_particles, write_series,
+};
+use gbdem_lab::summary::{LabSummary, Threshold};
+use serde_json::json;
+
+use crate::commands::common::{Model, version, write_json};
+use crate::commands::lab::{FRAMES_FILE, RunState};
+
+fn mpa(v: f64) -> f64 {
+    v * 1e-6
+}
+
+fn thresholds_json(list: &[Threshold]) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    for t in list {
+        m.insert(t.method.clone(), json!(t.stress.map(mpa)));
+    }
+    serde_json::Value::Object(m)
+}
+
+/// The preferred σci for figures and tables: the lateral-strain response (objective), else
+/// the crack volumetric strain, else the crack count.
+pub fn preferred_ci(s: &LabSummary) -> Option<f64> {
+    [
+        "lateral_strain_response",
+        "crack_volumetric_strain",
+        "crack_count",
+    ]
+    .iter()
+    .find_map(|m| {
+        s.sigma_ci
+            .iter()
+            .find(|t| t.method == *m)
+            .and_then(|t| t.stress)
+    })
+}
+
+/// The preferred σcd: the volumetric-strain reversal, else the crack count.
+pub fn preferred_cd(s: &LabSummary) -> Option<f64> {
+    ["volumetric_reversal", "crack_count"].iter().find_map(|m| {
+        s.sigma_cd
+            .iter()
+            .find(|t| t.method == *m)
+            .and_then(|t| t.stress)
+    })
+}
+
+/// summary.json of one lab run.
+pub fn summary_json(state: &RunState, s: &LabSummary, model: &Model) -> serde_json::Value {
+    let names = model.config.mineral_names();
+    let mut per_mineral = serde_json::Map::new();
+    for (k, n) in names.iter().enumerate() {
+        per_mineral.insert(
+            n.clone(),
+            json!(s.cracks.per_mineral.get(k).copied().unwrap_or(0)),
+        );
+    }
+    per_mineral.insert("inter_grain".into(), json!(s.cracks.inter()));
+    let mut v = json!({
+        "test": s.test,
+        "young_gpa": s.young_tangent.map(|e| e * 1e-9),
+        "young_secant_gpa": s.young_secant.map(|e| e * 1e-9),
+        "poisson": s.poisson,
+        "sigma_ci_mpa": thresholds_json(&s.sigma_ci),
+        "sigma_cd_mpa": thresholds_json(&s.sigma_cd),
+        "thresholds": {"sigma_ci": s.sigma_ci, "sigma_cd": s.sigma_cd, "config": s.threshold_config},
+        "peak_axial_strain": s.peak_axial_strain,
+        "cracks": {
+            "total": s.cracks.total,
+            "intra_tensile": s.cracks.intra_tensile,
+            "intra_shear": s.cracks.intra_shear,
+            "inter_tensile": s.cracks.inter_tensile,
+            "inter_shear": s.cracks.inter_shear,
+        },
+        "cracks_per_mineral": per_mineral,
+        "crack_fractions": {"shear": s.shear_fraction, "inter_grain": s.inter_fraction},
+        "bonds_at_start": s.bonds_at_start,
+        "particles": state.run.world.particles.len(),
+        "steps": s.steps,
+        "load_steps": s.load_steps,
+        "dt_s": s.dt,
+        "platen_speed_m_s": state.run.params.platen_speed,
+        "stop_reason": s.stop_reason,
+        "wall_seconds": state.wall_seconds,
+        "threads": crate::threads::current(),
+        "seed": state.seed,
+        "quick": state.quick,
+        "gbdem_version": version(),
+        "specimen": serde_json::from_str::<serde_json::Value>(&state.specimen_summary).unwrap_or_default(),
+    });
+    match s.test.as_str() {
+        "brazilian" => v["tensile_strength_mpa"] = json!(mpa(s.peak_stress)),
+        "triaxial" => {
+            v["ucs_mpa"] = json!(mpa(s.peak_stress));
+            v["peak_sigma1_mpa"] = json!(mpa(s.peak_stress));
+            v["confinement_mpa"] = json!(s.confinement.map(mpa));
+        }
+        _ => v["ucs_mpa"] = json!(mpa(s.peak_stress)),
+    }
+    v
+}
+
+/// Positions of history row `k` from frames.bin.
+fn frame(dir: &Path, k: usize, n: usize) -> Result<Vec<Vec3>> {
+    let mut f = std::fs::File::open(dir.join(FRAMES_FILE))?;
+    use std::io::Seek;
+    f.seek(std::io::SeekFrom::Start((k * n * 12) as u64))?;
+    let mut buf = vec![0u8; n * 12];
+    f.read_exact(&mut buf)
+        .with_context(|| format!("reading frame {k} of {}", dir.join(FRAMES_FILE).display()))?;
+    Ok(buf
+        .chunks_exact(12)
+        .map(|c| {
+            let g = |o: usize| f32::from_le_bytes([c[o], c[o + 1], c[o + 2], c[o + 3]]) as f64;
+            Vec3::new(g(0), g(4), g(8))
+        })
+        .collect())
+}
+
+/// Write summary.json, history.csv, cracks.csv, the stress–strain figure and CSV, and the
+/// snapshots; then remove frames.bin.
+pub fn write_lab_outputs(
+    dir: &Path,
+    state: &RunState,
+    s: &LabSummary,
+    model: &Model,
+) -> Result<()> {
+    let run = &state.run;
+    let names = model.config.mineral_names();
+    write_json(&dir.join("summary.json"), &summary_json(state, s, model))?;
+    gbdem_io::report::history::write_history(dir.join("history.csv"), &run.history, &names, &[])?;
+    gbdem_io::report::cracks::write_cracks(dir.join("cracks.csv"), &run.cracks, &names)?;
+    // stress–strain figure (strain in per cent) and its data
+    let h = &run.history;
+    let stress: Vec<f64> = h.iter().map(|r| mpa(r.axial_stress)).collect();
+    let ax: Vec<f64> = h.iter().map(|r| r.axial_strain * 100.0).collect();
+    let lat: Vec<f64> = h.iter().map(|r| r.lateral_strain * 100.0).collect();
+    let vol: Vec<f64> = h.iter().map(|r| r.volumetric_strain * 100.0).collect();
+    gbdem_io::table::write_columns(
+        dir.join("stress_strain.csv"),
+        &[
+            ("axial_strain_pct", &ax),
+            ("lateral_strain_pct", &lat),
+            ("volumetric_strain_pct", &vol),
+            ("axial_stress_mpa", &stress),
+        ],
+    )?;
+    let lab = model
+        .config
+        .targets
+        .curve_csv
+        .as_ref()
+        .map(gbdem_io::table::read_xy)
+        .transpose()?;
+    let lab_x: Vec<f64> = lab
+        .as_ref()
+        .map(|t| t.x.iter().map(|x| x * 100.0).collect())
+        .unwrap_or_default();
+    let empty: Vec<f64> = Vec::new();
+    let (lx, ly) = match &lab {
+        Some(t) => (&lab_x, &t.y),
+        None => (&empty, &empty),
+    };
+    let title = format!("{} {}: stress–strain", model.config.name, s.test);
+    if s.test == "brazilian" {
+        let chart = StressStrainChart::new(
+            title,
+            "platen closure / diameter (%)",
+            &stress,
+            &ax,
+            &empty,
+            &empty,
+        );
+        stress_strain_chart(dir.join("stress_strain.png"), &chart)?;
+    } else {
+        let mut chart = StressStrainChart::new(title, "strain (%)", &stress, &ax, &lat, &vol)
+            .thresholds(preferred_ci(s).map(mpa), preferred_cd(s).map(mpa));
+        if !lx.is_empty() {
+            chart = chart.lab_curve("lab", lx, ly);
+        }
+        stress_strain_chart(dir.join("stress_strain.png"), &chart)?;
+    }
+    write_snapshots(dir, state, s)?;
+    let _ = std::fs::remove_file(dir.join(FRAMES_FILE));
+    Ok(())
+}
+
+fn nearest_row(h: &[gbdem_lab::HistoryRow], stress: f64, peak_index: usize) -> usize {
+    (0..=peak_index.min(h.len().saturating_sub(1)))
+        .min_by(|&a, &b| {
+            (h[a].axial_stress - stress)
+                .abs()
+                .total_cmp(&(h[b].axial_stress - stress).abs())
+        })
+        .unwrap_or(0)
+}
+
+fn write_snapshots(dir: &Path, state: &RunState, s: &LabSummary) -> Result<()> {
+    let run = &state.run;
+    let h = &run.history;
+    if h.is_empty() || state.frames == 0 {
+        return Ok(());
+    }
+    let n = run.world.particles.len();
+    let peak = (0..h.len())
+        .max_by(|&a, &b| h[a].axial_stress.total_cmp(&h[b].axial_stress))
+        .unwrap_or(0);
+    let s3 = s.confinement.unwrap_or(0.0);
+    let mut moments: Vec<(String, usize)> = vec![("start".into(), 0)];
+    if let Some(ci) = preferred_ci(s) {
+        moments.push(("sigma_ci".into(), nearest_row(h, ci + 0.0 * s3, peak)));
+    }
+    if let Some(cd) = preferred_cd(s) {
+        moments.push(("sigma_cd".into(), nearest_row(h, cd, peak)));
+    }
+    moments.push(("peak".into(), peak));
+    moments.push(("end".into(), h.len() - 1));
+    moments.sort_by_key(|m| m.1);
+    let snap = dir.join("snapshots");
+    std::fs::create_dir_all(&snap)?;
+    let p = &run.world.particles;
+    let mut entries = Vec::new();
+    for (label, k) in moments {
+        let k = k.min(state.frames as usize - 1);
+        let pos = frame(dir, k, n)?;
+        let step = h[k].step;
+        let cracks: Vec<&gbdem_lab::CrackRecord> =
+            run.cracks.iter().filter(|c| c.event.step <= step).collect();
+        let mut broken = vec![0u32; n];
+        for c in &cracks {
+            broken[c.event.particle1 as usize] += 1;
+            broken[c.event.particle2 as usize] += 1;
+        }
+        let damage: Vec<f64> = broken
+            .iter()
+            .zip(&run.initial_bonds)
+            .map(|(&b, &m)| {
+                if m == 0 {
+                    0.0
+                } else {
+                    (b as f64 / m as f64).min(1.0)
+                }
+            })
+            .collect();
+        let particles = format!("{label}.vtu");
+        let crack_file = format!("{label}_cracks.vtp");
+        write_particles(
+            snap.join(&particles),
+            &ParticleFrame {
+                positions: &pos,
+                radii: &p.radius,
+                grains: &p.grain,
+                minerals: &p.mineral,
+                damage: &damage,
+            },
+        )?;
+        write_crack_discs(snap.join(&crack_file), &cracks)?;
+        entries.push(SnapshotEntry {
+            label,
+            strain: h[k].axial_strain,
+            particles: format!("snapshots/{particles}"),
+            cracks: format!("snapshots/{crack_file}"),
+        });
+    }
+    write_series(dir.join("snapshots.pvd"), &entries)?;
+    Ok(())
+}
+
+/// One row of Table 1.
+pub struct TableRow {
+    /// Property with unit.
+    pub property: String,
+    /// gbdem's value.
+    pub gbdem: Option<f64>,
+    /// Lab target.
+    pub lab: Option<f64>,
+    /// The paper's simulation, when the material file has it.
+    pub paper: Option<f64>,
+}
+
+impl TableRow {
+    /// Difference from the lab value (%).
+    pub fn diff_pct(&self) -> Option<f64> {
+        match (self.gbdem, self.lab) {
+            (Some(g), Some(l)) if l != 0.0 => Some((g - l) / l * 100.0),
+            _ => None,
+        }
+    }
+}
+
+/// The Table-1 comparison.
+pub fn table1(
+    ucs: &LabSummary,
+    bts: &LabSummary,
+    fit: &serde_json::Value,
+    model: &Model,
+) -> Vec<TableRow> {
+    let t = &model.config.targets;
+    let p = model.config.paper.as_ref();
+    let row = |property: &str, gbdem: Option<f64>, lab: Option<f64>, paper: Option<f64>| TableRow {
+        property: property.into(),
+        gbdem,
+        lab,
+        paper,
+    };
+    vec![
+        row(
+            "UCS (MPa)",
+            Some(mpa(ucs.peak_stress)),
+            t.ucs.map(mpa),
+            p.and_then(|p| p.ucs).map(mpa),
+        ),
+        row(
+            "Tensile strength (MPa)",
+            Some(mpa(bts.peak_stress)),
+            t.tensile_strength.map(mpa),
+            p.and_then(|p| p.tensile_strength).map(mpa),
+        ),
+        row(
+            "Elastic modulus (GPa)",
+            ucs.young_tangent.map(|e| e * 1e-9),
+            t.young.map(|e| e * 1e-9),
+            p.and_then(|p| p.young).map(|e| e * 1e-9),
+        ),
+        row(
+            "Poisson's ratio",
+            ucs.poisson,
+            t.poisson,
+            p.and_then(|p| p.poisson),
+        ),
+        row(
+            "Cohesion (MPa)",
+            fit["cohesion_mpa"].as_f64(),
+            t.cohesion.map(mpa),
+            p.and_then(|p| p.cohesion).map(mpa),
+        ),
+        row(
+            "Friction angle (°)",
+            fit["friction_angle_deg"].as_f64(),
+            t.friction_angle_deg,
+            p.and_then(|p| p.friction_angle_deg),
+        ),
+    ]
+}
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("–".into(), |v| {
+        if v.abs() >= 100.0 {
+            format!("{v:.1}")
+        } else {
+            format!("{v:.3}")
+        }
+    })
+}
+
+/// Table 1 as text (Markdown).
+pub fn table1_text(rows: &[TableRow]) -> String {
+    let mut s = String::from(
+        "| property | gbdem | lab | difference (%) | paper's simulation |\n|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            r.property,
+            fmt(r.gbdem),
+            fmt(r.lab),
+            r.diff_pct().map_or("–".into(), |d| format!("{d:+.1}")),
+            fmt(r.paper)
+        ));
+    }
+    s
+}
+
+/// Write `comparison.md`, `comparison.csv` and `summary.json` of `characterize`.
+pub fn write_table1(
+    dir: &Path,
+    rows: &[TableRow],
+    runs: &[LabSummary],
+    fit: &serde_json::Value,
+    plan: &serde_json::Value,
+) -> Result<()> {
+    gbdem_io::atomic::write_atomic(dir.join("comparison.md"), table1_text(rows).as_bytes())?;
+    let csv_rows: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.property.clone(),
+                fmt(r.gbdem),
+                fmt(r.lab),
+                r.diff_pct().map_or(String::new(), |d| format!("{d:.2}")),
+                fmt(r.paper),
+            ]
+        })
+        .collect();
+    gbdem_io::table::write_text_rows(
+        dir.join("comparison.csv"),
+        &["property", "gbdem", "lab", "difference_pct", "paper"],
+        &csv_rows,
+    )?;
+    let table: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| json!({"property": r.property, "gbdem": r.gbdem, "lab": r.lab, "difference_pct": r.diff_pct(), "paper": r.paper}))
+        .collect();
+    let tri: Vec<serde_json::Value> = runs
+        .iter()
+        .map(|s| json!({"confinement_mpa": s.confinement.map(mpa), "peak_sigma1_mpa": mpa(s.peak_stress)}))
+        .collect();
+    write_json(
+        &dir.join("summary.json"),
+        &json!({"test": "characterize", "table1": table, "triaxial": tri, "mohr_coulomb": fit, "plan": plan, "gbdem_version": version()}),
+    )?;
+    Ok(())
+}

@@ -1,0 +1,123 @@
+//! Measurements of a loaded specimen: axial stress and strain from the platens, lateral strain
+//! from gauge particles or from the confining wall, lateral stress from the confining wall.
+//!
+//! Conventions: stresses and strains are compression-positive; the lateral strain is negative
+//! when the specimen bulges.
+//!
+//! **Lateral-strain gauges (UCS).** At the start of loading the gauges are the surface
+//! particles of the mid-height band: particles whose centre lies within `gauge_band`·h/2 of
+//! mid-height and whose outer surface is within one mean particle diameter of the specimen
+//! surface. Each gauge's outward unit direction e (radial for a cylinder, the face normal for a
+//! prism) and starting position are stored; the lateral strain is
+//! ε_lat = −mean((x − x₀)·e) / R₀, with R₀ the specimen radius (or half-width).
+
+use gbdem_engine::{Vec3, WallShape, World};
+use serde::{Deserialize, Serialize};
+
+/// Lateral-strain gauge particles.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Gauges {
+    /// Particle indices.
+    pub particles: Vec<u32>,
+    /// Outward unit direction of each gauge.
+    pub directions: Vec<Vec3>,
+    /// Starting positions (m).
+    pub start: Vec<Vec3>,
+    /// Specimen radius or half-width the strain is referred to (m).
+    pub reference: f64,
+}
+
+impl Gauges {
+    /// Choose gauges in a cylinder of radius `radius` (m) with axis z through (0, 0), between
+    /// `z0` and `z1` (m).
+    pub fn cylinder(world: &World, radius: f64, z0: f64, z1: f64, band: f64) -> Self {
+        let p = &world.particles;
+        let mean_d = 2.0 * p.radius.iter().sum::<f64>() / p.len().max(1) as f64;
+        let mid = 0.5 * (z0 + z1);
+        let half = 0.5 * band * (z1 - z0);
+        let mut g = Gauges {
+            reference: radius,
+            ..Default::default()
+        };
+        for i in 0..p.len() {
+            let x = p.pos[i];
+            let rho = (x.x * x.x + x.y * x.y).sqrt();
+            if (x.z - mid).abs() <= half && rho + p.radius[i] >= radius - mean_d && rho > 0.0 {
+                g.particles.push(i as u32);
+                g.directions.push(Vec3::new(x.x / rho, x.y / rho, 0.0));
+                g.start.push(x);
+            }
+        }
+        g
+    }
+
+    /// Choose gauges on the four side faces of a prism [x0, x1] × [y0, y1].
+    #[allow(clippy::too_many_arguments)]
+    pub fn prism(
+        world: &World,
+        x0: f64,
+        x1: f64,
+        y0: f64,
+        y1: f64,
+        z0: f64,
+        z1: f64,
+        band: f64,
+    ) -> Self {
+        let p = &world.particles;
+        let mean_d = 2.0 * p.radius.iter().sum::<f64>() / p.len().max(1) as f64;
+        let mid = 0.5 * (z0 + z1);
+        let half = 0.5 * band * (z1 - z0);
+        let mut g = Gauges {
+            reference: 0.25 * ((x1 - x0) + (y1 - y0)),
+            ..Default::default()
+        };
+        for i in 0..p.len() {
+            let x = p.pos[i];
+            if (x.z - mid).abs() > half {
+                continue;
+            }
+            let r = p.radius[i];
+            let faces = [
+                (x.x - r - x0, -Vec3::X),
+                (x1 - x.x - r, Vec3::X),
+                (x.y - r - y0, -Vec3::Y),
+                (y1 - x.y - r, Vec3::Y),
+            ];
+            if let Some(&(_, dir)) = faces
+                .iter()
+                .filter(|(d, _)| *d <= mean_d)
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+            {
+                g.particles.push(i as u32);
+                g.directions.push(dir);
+                g.start.push(x);
+            }
+        }
+        g
+    }
+
+    /// Lateral strain ε_lat = −mean((x − x₀)·e)/R₀ (compression positive).
+    pub fn lateral_strain(&self, world: &World) -> f64 {
+        if self.particles.is_empty() || self.reference <= 0.0 {
+            return 0.0;
+        }
+        let p = &world.particles;
+        let sum: f64 = self
+            .particles
+            .iter()
+            .zip(&self.directions)
+            .zip(&self.start)
+            .map(|((&i, e), x0)| (p.pos[i as usize] - *x0).dot(*e))
+            .sum();
+        -sum / self.particles.len() as f64 / self.reference
+    }
+}
+
+/// Position of a plane wall along its normal (m).
+pub fn plane_position(world: &World, wall: usize) -> f64 {
+    match world.walls[wall].shape {
+        WallShape::Plane { point, normal } => point.dot(normal.abs()),
+        WallShape::Rectangle { center, normal, .. } => center.dot(normal.abs()),
+        WallShape::Cylinder { radius, .. } => radius,
+    }
+}

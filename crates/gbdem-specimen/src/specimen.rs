@@ -1,0 +1,97 @@
+//! A specimen: the cemented world plus what the lab tests and analyses need to know about it.
+
+use gbdem_engine::{LinearMaterial, StepParams, TimeStepMode, World};
+use serde::{Deserialize, Serialize};
+
+use crate::error::SpecimenError;
+use crate::gbm::{GbmModel, GbmReport, GrainMap, assemble};
+use crate::packing::{PackingParams, PackingReport, make_packing};
+use crate::vessel::Vessel;
+
+/// Engine settings of a specimen's runs (SI).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EngineSettings {
+    /// Local damping α.
+    pub damping: f64,
+    /// Time-step safety factor.
+    pub timestep_safety: f64,
+    /// Neighbour-list skin (m).
+    pub skin: f64,
+}
+
+impl Default for EngineSettings {
+    fn default() -> Self {
+        Self {
+            damping: 0.7,
+            timestep_safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY,
+            skin: 3e-5,
+        }
+    }
+}
+
+/// A generated, cemented specimen.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Specimen {
+    /// The world: particles, vessel walls (bottom, top, then lateral walls), contacts, bonds.
+    pub world: World,
+    /// The vessel it was made in.
+    pub vessel: Vessel,
+    /// Grain and mineral of every particle.
+    pub grains: GrainMap,
+    /// Genesis report.
+    pub packing: PackingReport,
+    /// Grain and bond report.
+    pub gbm: GbmReport,
+    /// Seed it was made from.
+    pub seed: u64,
+    /// Number of bonds (parallel bonds + bonded joints) of each particle at installation, for
+    /// the damage index.
+    pub initial_bonds: Vec<u16>,
+}
+
+/// Make a specimen: packing genesis in `vessel`, grains and cementation with `model`, the
+/// platen material on the vessel walls, and the engine settings for the runs that follow.
+pub fn make_specimen(
+    vessel: &Vessel,
+    packing: &PackingParams,
+    model: &GbmModel,
+    platen: LinearMaterial,
+    engine: &EngineSettings,
+    seed: u64,
+) -> Result<Specimen, SpecimenError> {
+    model.validate()?;
+    let (mut world, packing_report) = make_packing(vessel, packing, seed)?;
+    for w in &mut world.walls {
+        w.material = platen;
+    }
+    world.params = StepParams {
+        timestep: TimeStepMode::Auto {
+            safety: engine.timestep_safety,
+        },
+        local_damping: engine.damping,
+        skin: engine.skin,
+        ..world.params.clone()
+    };
+    world.invalidate();
+    let (gbm, grains) = assemble(&mut world, vessel, model, seed)?;
+    let mut initial_bonds = vec![0u16; world.particles.len()];
+    for b in &world.contacts.bonds {
+        initial_bonds[b.i as usize] += 1;
+        initial_bonds[b.j as usize] += 1;
+    }
+    for j in &world.contacts.joints {
+        if j.installed_bonded {
+            initial_bonds[j.i as usize] += 1;
+            initial_bonds[j.j as usize] += 1;
+        }
+    }
+    Ok(Specimen {
+        world,
+        vessel: *vessel,
+        grains,
+        packing: packing_report,
+        gbm,
+        seed,
+        initial_bonds,
+    })
+}
