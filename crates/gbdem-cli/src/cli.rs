@@ -33,8 +33,23 @@ pub enum Command {
     Triaxial(TriaxialArgs),
     /// UCS, Brazilian and triaxial tests, with a Table-1 comparison against the lab targets.
     Characterize(TriaxialArgs),
+    /// Recompute the crack and acoustic-emission analysis of a finished run folder.
+    Analyze(AnalyzeArgs),
     /// Time the engine on a dense random packing and report contact-steps per second.
     Bench(BenchArgs),
+}
+
+/// Options of `gbdem analyze`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// Run folder of a finished lab test (with its checkpoint.gbdem).
+    pub run_dir: PathBuf,
+    /// AE clustering preset: hazzard-young, zhao2021 or yade.
+    #[arg(long, default_value = "hazzard-young")]
+    pub ae_preset: String,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of `gbdem preset`.

@@ -5,6 +5,7 @@
 //! [`run::LabRun`]; and the rock properties measured from them ([`summary`]). SI units; no
 //! printing, no file I/O.
 
+pub mod ae;
 pub mod cracks;
 pub mod error;
 pub mod measure;

@@ -15,6 +15,7 @@ use gbdem_specimen::gbm::GrainMap;
 use gbdem_specimen::{Specimen, Vessel};
 use serde::{Deserialize, Serialize};
 
+use crate::ae::AeRecorder;
 use crate::cracks::{CrackCounts, CrackRecord};
 use crate::error::LabError;
 use crate::measure::{Gauges, plane_position};
@@ -127,6 +128,8 @@ pub struct LabRun {
     pub load_start_time: f64,
     /// Bonds intact at the start of loading (for the damage ratio).
     pub bonds_at_start: usize,
+    /// Acoustic-emission source traces of the cracks.
+    pub ae: AeRecorder,
 }
 
 /// A cheap measurement of the axial state.
@@ -267,6 +270,7 @@ impl LabRun {
             load_start_step: 0,
             load_start_time: 0.0,
             bonds_at_start: 0,
+            ae: AeRecorder::default(),
         };
         run.gap0 = run.platen_gap();
         Ok(run)
@@ -497,6 +501,7 @@ impl LabRun {
     }
 
     fn collect_cracks(&mut self) {
+        self.ae.sample(&self.world);
         let events = self.world.take_events();
         if events.is_empty() {
             return;
@@ -510,9 +515,11 @@ impl LabRun {
             }
         };
         for e in events {
+            let (p1, p2) = (e.particle1, e.particle2);
             let c = CrackRecord::classify(e, &self.grains, a.strain, a.stress);
             self.counts.add(&c);
             self.cracks.push(c);
+            self.ae.start(&self.world, (self.cracks.len() - 1) as u32, p1, p2);
         }
     }
 

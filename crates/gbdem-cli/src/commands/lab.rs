@@ -84,8 +84,8 @@ fn interrupted() -> Arc<AtomicBool> {
     .clone()
 }
 
-/// The model of a resumed plan.
-fn model_from_text(text: &str, quick: bool, seed: u64, origin: &Path) -> Result<Model> {
+/// The model of a stored material file text (`quick` selects the quick specimen).
+pub fn model_from_text(text: &str, quick: bool, seed: u64, origin: &Path) -> Result<Model> {
     let file =
         gbdem_io::config::MaterialFile::from_str(text, origin).map_err(|e| input(e.to_string()))?;
     let config = file.resolve_with(quick).map_err(|e| input(e.to_string()))?;
@@ -101,14 +101,16 @@ fn model_from_text(text: &str, quick: bool, seed: u64, origin: &Path) -> Result<
     })
 }
 
-/// Where the specimen of a sub-run comes from.
-enum Source<'a> {
+/// Where the specimen of a lab case comes from.
+pub enum Source<'a> {
+    /// A specimen folder (or file) made by `gbdem specimen`.
     Reuse(&'a Path),
+    /// Generate it from the model.
     Generate,
 }
 
 /// Run (or resume, or skip when finished) one lab test in `dir`.
-fn run_one(
+fn run_case(
     dir: &Path,
     kind: TestKind,
     model: &Model,
@@ -336,7 +338,7 @@ pub fn single(args: &LabArgs, kind: TestKind) -> Result<()> {
         Some(p) => Source::Reuse(p),
         None => Source::Generate,
     };
-    let s = run_one(&dir, kind, &model, &source, args.out.quiet)?;
+    let s = run_case(&dir, kind, &model, &source, args.out.quiet)?;
     if !args.out.quiet {
         print_single(&s, &dir);
     }
@@ -380,7 +382,7 @@ fn triaxial_series(
     };
     let mut out = Vec::new();
     for &c in &plan.confinements_mpa {
-        let s = run_one(
+        let s = run_case(
             &confinement_dir(dir, c),
             TestKind::Triaxial {
                 confinement: c * 1e6,
@@ -446,8 +448,8 @@ pub fn characterize(args: &TriaxialArgs) -> Result<()> {
         Some(p) => Source::Reuse(p),
         None => Source::Generate,
     };
-    let ucs = run_one(&dir.join("ucs"), TestKind::Ucs, &model, &source, quiet)?;
-    let bts = run_one(
+    let ucs = run_case(&dir.join("ucs"), TestKind::Ucs, &model, &source, quiet)?;
+    let bts = run_case(
         &dir.join("brazilian"),
         TestKind::Brazilian,
         &model,

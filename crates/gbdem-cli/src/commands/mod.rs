@@ -1,5 +1,6 @@
 //! One module per command.
 
+pub mod analyze;
 mod bench;
 mod check;
 pub mod common;
@@ -22,6 +23,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Brazilian(args) => lab::single(&args, TestKind::Brazilian),
         Command::Triaxial(args) => lab::triaxial(&args),
         Command::Characterize(args) => lab::characterize(&args),
+        Command::Analyze(args) => analyze::run(&args),
         Command::Bench(args) => bench::run(&args),
     }
 }

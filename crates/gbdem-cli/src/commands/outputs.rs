@@ -207,7 +207,8 @@ fn nearest_row(h: &[gbdem_lab::HistoryRow], stress: f64, peak_index: usize) -> u
 fn write_snapshots(dir: &Path, state: &RunState, s: &LabSummary) -> Result<()> {
     let run = &state.run;
     let h = &run.history;
-    if h.is_empty() || state.frames == 0 {
+    // frames.bin is removed once the snapshots exist; a re-analysis keeps those snapshots
+    if h.is_empty() || state.frames == 0 || !dir.join(FRAMES_FILE).exists() {
         return Ok(());
     }
     let n = run.world.particles.len();

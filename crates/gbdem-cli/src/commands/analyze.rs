@@ -1,0 +1,31 @@
+//! `gbdem analyze RUN_DIR`: recompute a finished run's outputs from its final checkpoint, so
+//! analysis settings can change without re-running the simulation.
+
+use anyhow::Result;
+use gbdem_analysis::stress_strain::ThresholdConfig;
+use gbdem_lab::summary::summarize;
+
+use crate::cli::AnalyzeArgs;
+use crate::commands::lab::{CHECKPOINT_FILE, RUN_KIND, RunState, model_from_text};
+use crate::commands::outputs;
+use crate::exit::input;
+
+/// Run the command.
+pub fn run(args: &AnalyzeArgs) -> Result<()> {
+    let dir = &args.run_dir;
+    let ckpt = dir.join(CHECKPOINT_FILE);
+    if !ckpt.exists() {
+        return Err(input(format!("{}: no {CHECKPOINT_FILE} here; analyze needs the folder of a finished lab run", dir.display())));
+    }
+    let state: RunState = gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(e.to_string()))?;
+    if !state.run.is_done() {
+        return Err(input(format!("{}: the run has not finished; continue it with --resume first", dir.display())));
+    }
+    let model = model_from_text(&state.material, state.quick, state.seed, &dir.join("material.toml"))?;
+    let summary = summarize(&state.run, &ThresholdConfig::default());
+    outputs::write_lab_outputs(dir, &state, &summary, &model)?;
+    if !args.quiet {
+        eprintln!("re-analysed {}", dir.display());
+    }
+    Ok(())
+}
