@@ -118,14 +118,22 @@ fn pair_kinematics(
     let dv = inp.vel[b] - inp.vel[a];
     let (wa, wb) = (inp.angvel[a], inp.angvel[b]);
     let dt = inp.increment_dt;
-    let du = (dv - (wa * la + wb * lb).cross(n)) * dt;
-    let d_old = d - dv * dt;
-    let n_old = d_old * (1.0 / d_old.length());
+    let du_raw = (dv - (wa * la + wb * lb).cross(n)) * dt;
+    let delta = dv * dt;
+    let d_old = d - delta;
+    let dist_old = d_old.length();
+    let n_old = d_old * (1.0 / dist_old);
+    // The normal increment is the exact change of the centre distance, (d + d_old)·Δd /
+    // (|d| + |d_old|), not Δu·n: projecting on the end-of-step normal would read a pair that
+    // turns rigidly by θ as opening by |d|(1 − cos θ) every step.
+    let dun = delta.dot(d + d_old) / (dist + dist_old);
+    let du = du_raw + n * (dun - du_raw.dot(n));
     let kin = Kinematics {
         n,
         tilt: Tilt::between(n_old, n),
         gap,
         du,
+        du_joint: du_raw,
         dtheta: (wb - wa) * dt,
         twist: 0.5 * (wa + wb).dot(n) * dt,
     };
@@ -229,7 +237,7 @@ fn pair_force(inp: &PassInput, c: &mut PairChunk, k: usize, rep: &mut ChunkRepor
         }
         PairModel::SmoothJoint => {
             let joint = &mut c.joints[inp.link[k] as usize - c.joint_start];
-            let out = smooth_joint::update(kin.du, &joint.params, &mut joint.state);
+            let out = smooth_joint::update(kin.du_joint, &joint.params, &mut joint.state);
             f = joint.state.normal * out.normal + out.shear;
             rep.slip += out.slip_energy;
             if joint.state.bonded || out.normal > 0.0 {
@@ -353,6 +361,12 @@ impl World {
     fn needs_rebuild(&self) -> bool {
         let half = 0.5 * self.params.skin;
         self.max_displacement > half || self.walls.iter().any(|w| w.moved_since_rebuild > half)
+    }
+
+    /// Recompute the forces of the current state without advancing anything (a force pass with
+    /// zero displacement increments); for benchmarks and diagnostics.
+    pub fn compute_forces(&mut self) {
+        self.force_pass(false);
     }
 
     /// Rebuild the neighbour list now (contact history is kept).
@@ -639,6 +653,7 @@ impl World {
                     tilt,
                     gap: t.gap,
                     du,
+                    du_joint: du,
                     dtheta: p.angvel[i] * dt,
                     twist: 0.5 * p.angvel[i].dot(n) * dt,
                 };

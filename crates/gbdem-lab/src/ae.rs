@@ -107,7 +107,10 @@ impl AeRecorder {
                 }
             });
         }
-        let f0 = contacts.iter().map(|&(s, q)| force_by(world, s, q)).collect();
+        let f0 = contacts
+            .iter()
+            .map(|&(s, q)| force_by(world, s, q))
+            .collect();
         // at the break ΔF = 0 by definition: the first sample is zero
         self.traces.push(CrackTrace {
             crack,
@@ -115,7 +118,11 @@ impl AeRecorder {
             samples: vec![[0.0; 12]],
         });
         let trace = self.traces.len() - 1;
-        self.active.push(Active { trace, contacts, f0 });
+        self.active.push(Active {
+            trace,
+            contacts,
+            f0,
+        });
     }
 
     /// Take the samples that are due at the world's current step (call once per step, before

@@ -4,12 +4,14 @@
 //! Conventions: stresses and strains are compression-positive; the lateral strain is negative
 //! when the specimen bulges.
 //!
-//! **Lateral-strain gauges (UCS).** At the start of loading the gauges are the surface
-//! particles of the mid-height band: particles whose centre lies within `gauge_band`·h/2 of
-//! mid-height and whose outer surface is within one mean particle diameter of the specimen
-//! surface. Each gauge's outward unit direction e (radial for a cylinder, the face normal for a
-//! prism) and starting position are stored; the lateral strain is
-//! ε_lat = −mean((x − x₀)·e) / R₀, with R₀ the specimen radius (or half-width).
+//! **Lateral-strain gauges (UCS).** At the start of loading the gauges are the particles of
+//! the surface shell of the mid-height band: centre within `gauge_band`·h/2 of mid-height and
+//! outer surface within two mean particle diameters of the specimen surface. Each gauge's
+//! outward unit direction e (radial for a cylinder, the face normal for a prism), its starting
+//! position x₀ and its starting distance ρ₀ from the axis (or mid-plane) are stored. The
+//! lateral strain is the least-squares radial strain of the shell,
+//! ε_lat = −Σ ρ₀ (x − x₀)·e / Σ ρ₀², i.e. the uniform radial strain that best explains the
+//! gauges' outward displacements (compression positive, negative when the specimen bulges).
 
 use gbdem_engine::{Vec3, WallShape, World};
 use serde::{Deserialize, Serialize};
@@ -23,6 +25,8 @@ pub struct Gauges {
     pub directions: Vec<Vec3>,
     /// Starting positions (m).
     pub start: Vec<Vec3>,
+    /// Starting distance of each gauge from the axis or mid-plane (m).
+    pub rho0: Vec<f64>,
     /// Specimen radius or half-width the strain is referred to (m).
     pub reference: f64,
 }
@@ -42,10 +46,12 @@ impl Gauges {
         for i in 0..p.len() {
             let x = p.pos[i];
             let rho = (x.x * x.x + x.y * x.y).sqrt();
-            if (x.z - mid).abs() <= half && rho + p.radius[i] >= radius - mean_d && rho > 0.0 {
+            if (x.z - mid).abs() <= half && rho + p.radius[i] >= radius - 2.0 * mean_d && rho > 0.0
+            {
                 g.particles.push(i as u32);
                 g.directions.push(Vec3::new(x.x / rho, x.y / rho, 0.0));
                 g.start.push(x);
+                g.rho0.push(rho);
             }
         }
         g
@@ -77,39 +83,45 @@ impl Gauges {
                 continue;
             }
             let r = p.radius[i];
+            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
             let faces = [
-                (x.x - r - x0, -Vec3::X),
-                (x1 - x.x - r, Vec3::X),
-                (x.y - r - y0, -Vec3::Y),
-                (y1 - x.y - r, Vec3::Y),
+                (x.x - r - x0, -Vec3::X, cx - x.x),
+                (x1 - x.x - r, Vec3::X, x.x - cx),
+                (x.y - r - y0, -Vec3::Y, cy - x.y),
+                (y1 - x.y - r, Vec3::Y, x.y - cy),
             ];
-            if let Some(&(_, dir)) = faces
+            if let Some(&(_, dir, rho)) = faces
                 .iter()
-                .filter(|(d, _)| *d <= mean_d)
+                .filter(|(d, _, _)| *d <= 2.0 * mean_d)
                 .min_by(|a, b| a.0.total_cmp(&b.0))
             {
                 g.particles.push(i as u32);
                 g.directions.push(dir);
                 g.start.push(x);
+                g.rho0.push(rho);
             }
         }
         g
     }
 
-    /// Lateral strain ε_lat = −mean((x − x₀)·e)/R₀ (compression positive).
+    /// Lateral strain ε_lat = −Σ ρ₀ (x − x₀)·e / Σ ρ₀² (compression positive).
     pub fn lateral_strain(&self, world: &World) -> f64 {
-        if self.particles.is_empty() || self.reference <= 0.0 {
+        if self.particles.is_empty() {
             return 0.0;
         }
         let p = &world.particles;
-        let sum: f64 = self
+        let (mut num, mut den) = (0.0, 0.0);
+        for (((&i, e), x0), &rho) in self
             .particles
             .iter()
             .zip(&self.directions)
             .zip(&self.start)
-            .map(|((&i, e), x0)| (p.pos[i as usize] - *x0).dot(*e))
-            .sum();
-        -sum / self.particles.len() as f64 / self.reference
+            .zip(&self.rho0)
+        {
+            num += rho * (p.pos[i as usize] - *x0).dot(*e);
+            den += rho * rho;
+        }
+        if den > 0.0 { -num / den } else { 0.0 }
     }
 }
 

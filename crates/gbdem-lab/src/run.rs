@@ -519,7 +519,8 @@ impl LabRun {
             let c = CrackRecord::classify(e, &self.grains, a.strain, a.stress);
             self.counts.add(&c);
             self.cracks.push(c);
-            self.ae.start(&self.world, (self.cracks.len() - 1) as u32, p1, p2);
+            self.ae
+                .start(&self.world, (self.cracks.len() - 1) as u32, p1, p2);
         }
     }
 

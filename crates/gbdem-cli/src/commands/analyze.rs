@@ -15,13 +15,25 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
     let dir = &args.run_dir;
     let ckpt = dir.join(CHECKPOINT_FILE);
     if !ckpt.exists() {
-        return Err(input(format!("{}: no {CHECKPOINT_FILE} here; analyze needs the folder of a finished lab run", dir.display())));
+        return Err(input(format!(
+            "{}: no {CHECKPOINT_FILE} here; analyze needs the folder of a finished lab run",
+            dir.display()
+        )));
     }
-    let state: RunState = gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(e.to_string()))?;
+    let state: RunState =
+        gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(e.to_string()))?;
     if !state.run.is_done() {
-        return Err(input(format!("{}: the run has not finished; continue it with --resume first", dir.display())));
+        return Err(input(format!(
+            "{}: the run has not finished; continue it with --resume first",
+            dir.display()
+        )));
     }
-    let model = model_from_text(&state.material, state.quick, state.seed, &dir.join("material.toml"))?;
+    let model = model_from_text(
+        &state.material,
+        state.quick,
+        state.seed,
+        &dir.join("material.toml"),
+    )?;
     let summary = summarize(&state.run, &ThresholdConfig::default());
     outputs::write_lab_outputs(dir, &state, &summary, &model)?;
     if !args.quiet {

@@ -168,6 +168,10 @@ fn run_case(
 /// Step the run to the end with progress, checkpoints, frames and Ctrl-C handling.
 fn drive(dir: &Path, state: &mut RunState, quiet: bool) -> Result<()> {
     let stop = interrupted();
+    // Test hook: behave as if Ctrl-C arrived once the run reaches this step.
+    let interrupt_at: Option<u64> = std::env::var("GBDEM_TEST_INTERRUPT_AT_STEP")
+        .ok()
+        .and_then(|v| v.parse().ok());
     let frames_path = dir.join(FRAMES_FILE);
     let mut frames = std::fs::OpenOptions::new()
         .create(true)
@@ -235,18 +239,21 @@ fn drive(dir: &Path, state: &mut RunState, quiet: bool) -> Result<()> {
         if state.run.is_done() {
             break;
         }
+        if interrupt_at.is_some_and(|n| state.run.world.step_count() >= n) {
+            stop.store(true, Ordering::SeqCst);
+        }
         if stop.load(Ordering::SeqCst) {
             frames.flush()?;
             save(state, started.elapsed().as_secs_f64())?;
             pb.finish_and_clear();
-            return Err(anyhow::anyhow!(
+            return Err(anyhow::Error::new(crate::exit::Interrupted(format!(
                 "interrupted at step {}; the state is saved: continue with --resume {}",
                 state.run.world.step_count(),
                 dir.parent()
                     .filter(|p| p.join("run.json").exists())
                     .unwrap_or(dir)
                     .display()
-            ));
+            ))));
         }
         if last_checkpoint.elapsed().as_secs_f64() > CHECKPOINT_SECONDS {
             frames.flush()?;

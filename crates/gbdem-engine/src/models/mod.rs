@@ -30,8 +30,12 @@ pub struct Kinematics {
     /// Gap = distance − (R1 + R2) (m); negative means overlap.
     pub gap: f64,
     /// Translational displacement increment of particle 2 relative to particle 1 at the
-    /// contact point, including the spin terms (m).
+    /// contact point, including the spin terms (m); its normal part is the exact change of
+    /// the centre distance.
     pub du: Vec3,
+    /// The same increment without that correction (the plain contact-point relative
+    /// displacement), for the smooth joint, whose frame is fixed in space (m).
+    pub du_joint: Vec3,
     /// Relative rotation increment (ω2 − ω1)·Δt (rad).
     pub dtheta: Vec3,
     /// Rotation of the contact plane about `n` during the step, ½(ω1 + ω2)·n Δt (rad).

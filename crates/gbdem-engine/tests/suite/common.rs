@@ -1,5 +1,8 @@
 //! Small worlds for the tests.
 
+use gbdem_engine::math::Tilt;
+use gbdem_engine::models::Kinematics;
+use gbdem_engine::models::parallel_bond::BondParams;
 use gbdem_engine::{
     Aabb, LinearMaterial, MaterialTable, ParticleSet, StepParams, TimeStepMode, Vec3, Wall,
     WallShape, World,
@@ -15,6 +18,66 @@ pub const EMOD: f64 = 1.1e9;
 pub const KRATIO: f64 = 3.0;
 /// Density (kg/m³).
 pub const RHO: f64 = 2850.0;
+
+/// §14.1 bond tensile strength σ̄c (Pa).
+pub const PB_TEN: f64 = 7e6;
+/// §14.1 bond cohesion c̄ (Pa).
+pub const PB_COH: f64 = 5e6;
+/// §14.1 bond friction angle φ̄ (degrees).
+pub const PB_FA_DEG: f64 = 15.0;
+
+/// The §14.1 parallel bond between two balls of radius [`R`]: Ē* = [`EMOD`], κ̄* = [`KRATIO`],
+/// λ̄ = β̄ = 1, σ̄c = 7 MPa, c̄ = 5 MPa, φ̄ = 15°.
+pub fn seed_bond() -> BondParams {
+    BondParams::from_deformability(EMOD, KRATIO, 1.0, R, R, PB_TEN, PB_COH, PB_FA_DEG, 1.0)
+}
+
+/// Contact kinematics of one step built by hand: normal `n` now, `n_old` before the step (the
+/// tilt is the exact rotation between them), frame twist about n (rad), gap (m), contact-point
+/// displacement increment `du` (m) and relative rotation increment `dtheta` (rad).
+pub fn kinematics(
+    n: Vec3,
+    n_old: Vec3,
+    twist: f64,
+    gap: f64,
+    du: Vec3,
+    dtheta: Vec3,
+) -> Kinematics {
+    Kinematics {
+        n,
+        tilt: Tilt::between(n_old, n),
+        gap,
+        du,
+        du_joint: du,
+        dtheta,
+        twist,
+    }
+}
+
+/// |a − b|/|b|.
+pub fn rel_err(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+/// Assert `actual` equals `expected` to `tol` relative, naming the quantity.
+#[track_caller]
+pub fn assert_rel(actual: f64, expected: f64, tol: f64, what: &str) {
+    assert!(
+        rel_err(actual, expected) <= tol,
+        "{what}: {actual:e} vs expected {expected:e} (relative error {:e} > {tol:e})",
+        rel_err(actual, expected)
+    );
+}
+
+/// Assert two vectors agree to `tol` relative to the length of `expected`.
+#[track_caller]
+pub fn assert_vec_rel(actual: Vec3, expected: Vec3, tol: f64, what: &str) {
+    let err = (actual - expected).length() / expected.length();
+    assert!(
+        err <= tol,
+        "{what}: {actual:?} vs expected {expected:?} (relative error {err:e} > {tol:e})"
+    );
+}
 
 /// Two balls of radius [`R`] on the x axis, centres `2R + gap` apart, symmetric about the origin.
 pub fn two_balls(gap: f64, fric: f64, params: StepParams) -> World {

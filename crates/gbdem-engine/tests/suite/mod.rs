@@ -2,9 +2,12 @@
 
 pub mod common;
 
+mod bond_analytic;
+mod bond_systems;
 mod checkpoint;
 mod detection;
 mod determinism;
 mod energy_balance;
 mod faults;
+mod golden;
 mod linear_analytic;

@@ -1,0 +1,171 @@
+//! Bad input gets a clear error naming the file and the key, and exit code 2 — before any
+//! output folder is created.
+
+use super::*;
+
+/// Write the mudstone preset with one edit applied by `edit` and return its path.
+fn edited_preset(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let out = run(&["preset", "mudstone"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+fn expect_rejected(args: &[&str], must_contain: &[&str]) {
+    let out = run(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "exit code for {args:?}: {err}");
+    for s in must_contain {
+        assert!(err.contains(s), "message for {args:?} lacks {s:?}: {err}");
+    }
+}
+
+#[test]
+fn preset_prints_a_valid_material_file() {
+    let dir = temp_dir("preset");
+    let path = edited_preset(&dir, "m.toml", |t| t);
+    let out = run(&["check", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn validation_errors_name_the_key() {
+    let dir = temp_dir("validation");
+    let cases: Vec<(&str, Box<dyn Fn(String) -> String>, Vec<&str>)> = vec![
+        (
+            "fractions.toml",
+            Box::new(|t: String| t.replacen("fraction = 0.384", "fraction = 0.5", 1)),
+            vec!["fraction", "sum"],
+        ),
+        (
+            "dmin.toml",
+            Box::new(|t: String| t.replace("diameter_min_mm = 0.96", "diameter_min_mm = 2.5")),
+            vec!["diameter"],
+        ),
+        (
+            "negative.toml",
+            Box::new(|t: String| t.replacen("density_kg_m3 = 2650", "density_kg_m3 = -1", 1)),
+            vec!["density_kg_m3"],
+        ),
+        (
+            "modulus.toml",
+            Box::new(|t: String| t.replacen("pb_emod_gpa = 0.8", "pb_emod_gpa = 0.0", 1)),
+            vec!["pb_emod_gpa"],
+        ),
+        (
+            "unknown.toml",
+            Box::new(|t: String| t.replace("[particles]", "[particles]\ncolour = 3")),
+            vec!["particles.colour"],
+        ),
+        (
+            "type.toml",
+            Box::new(|t: String| t.replacen("pb_ten_mpa = 16.0", "pb_ten_mpa = \"sixteen\"", 1)),
+            vec!["pb_ten_mpa"],
+        ),
+        (
+            "porosity.toml",
+            Box::new(|t: String| t.replace("porosity = 0.38", "porosity = 1.2")),
+            vec!["genesis.porosity"],
+        ),
+        (
+            "small.toml",
+            Box::new(|t: String| t.replace("diameter_mm = 20.0", "diameter_mm = 3.0")),
+            vec!["specimen.quick.diameter_mm"],
+        ),
+        (
+            "speed.toml",
+            Box::new(|t: String| t.replace("platen_speed_m_s = 0.05", "platen_speed_m_s = -0.05")),
+            vec!["loading.platen_speed_m_s"],
+        ),
+    ];
+    for (name, edit, needles) in cases {
+        let path = edited_preset(&dir, name, edit);
+        let mut needles = needles;
+        needles.push(name);
+        expect_rejected(&["check", path.to_str().unwrap()], &needles);
+    }
+}
+
+#[test]
+fn bad_flags_are_rejected_without_creating_the_output_folder() {
+    let dir = temp_dir("flags");
+    let out = dir.join("never");
+    let o = out.to_str().unwrap();
+    expect_rejected(
+        &[
+            "ucs",
+            "--quick",
+            "--set",
+            "loading.platen_speed_m_s=-1",
+            "--out",
+            o,
+        ],
+        &["platen_speed_m_s", "--set"],
+    );
+    expect_rejected(
+        &["triaxial", "--quick", "--confinement-mpa=-1", "--out", o],
+        &["confinement"],
+    );
+    expect_rejected(
+        &[
+            "ucs",
+            "--quick",
+            "--set",
+            "minerals.clay.nonsense=1",
+            "--out",
+            o,
+        ],
+        &["minerals.clay.nonsense"],
+    );
+    assert!(
+        !out.exists(),
+        "a rejected run must not leave an output folder"
+    );
+    // an unknown test is a usage error
+    assert_eq!(run(&["frobnicate"]).status.code(), Some(2));
+    // an empty confinement list
+    assert_eq!(
+        run(&["triaxial", "--quick", "--confinement-mpa", "", "--out", o])
+            .status
+            .code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn a_specimen_folder_from_an_incompatible_version_is_rejected() {
+    let dir = temp_dir("badspec");
+    let spec = dir.join("spec");
+    std::fs::create_dir_all(&spec).unwrap();
+    // a checkpoint with a future container version
+    let mut bytes = b"GBDEMCKP".to_vec();
+    bytes.extend_from_slice(&999u32.to_le_bytes());
+    bytes.extend_from_slice(&[0u8; 64]);
+    std::fs::write(spec.join("specimen.gbdem"), bytes).unwrap();
+    let out = dir.join("out");
+    expect_rejected(
+        &[
+            "ucs",
+            "--quick",
+            "--specimen",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["specimen.gbdem", "version"],
+    );
+    // and a folder without a specimen
+    expect_rejected(
+        &[
+            "ucs",
+            "--quick",
+            "--specimen",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["no specimen"],
+    );
+}

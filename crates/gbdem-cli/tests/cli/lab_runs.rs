@@ -1,0 +1,168 @@
+//! Lab runs through the binary: outputs, resume after an interruption, and the quasi-static
+//! elastic response.
+
+use super::*;
+
+fn ucs(out: &Path, extra: &[&str], envs: &[(&str, &str)]) -> std::process::Output {
+    let mut cmd = gbdem();
+    cmd.args(["ucs", "--quick", "--quiet", "--out", out.to_str().unwrap()])
+        .args(extra);
+    for (k, v) in envs {
+        cmd.env(k, v);
+    }
+    cmd.output().unwrap()
+}
+
+#[test]
+fn ucs_outputs_and_resume_equal_an_uninterrupted_run() {
+    let dir = temp_dir("ucs");
+    let whole = dir.join("whole");
+    let o = ucs(&whole, &[], &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&whole.join("summary.json"));
+    for key in [
+        "test",
+        "ucs_mpa",
+        "young_gpa",
+        "young_secant_gpa",
+        "poisson",
+        "sigma_ci_mpa",
+        "sigma_cd_mpa",
+        "peak_axial_strain",
+        "cracks",
+        "particles",
+        "steps",
+        "dt_s",
+        "wall_seconds",
+        "threads",
+        "seed",
+        "gbdem_version",
+    ] {
+        assert!(!s[key].is_null(), "summary.json lacks {key}");
+    }
+    let ucs_mpa = s["ucs_mpa"].as_f64().unwrap();
+    assert!(ucs_mpa > 0.1, "UCS {ucs_mpa}");
+    // cracks.csv has one row per crack and the class counts agree with summary.json
+    let cracks = std::fs::read_to_string(whole.join("cracks.csv")).unwrap();
+    let rows = cracks.lines().count() - 1;
+    assert_eq!(rows as u64, s["cracks"]["total"].as_u64().unwrap());
+    let history = std::fs::read_to_string(whole.join("history.csv")).unwrap();
+    let header = history.lines().next().unwrap();
+    for col in [
+        "step",
+        "time_s",
+        "axial_strain",
+        "lateral_strain",
+        "volumetric_strain",
+        "axial_stress_mpa",
+        "lateral_stress_mpa",
+        "cracks_intra_tensile",
+        "cracks_inter_shear",
+        "cracks_clay",
+    ] {
+        assert!(
+            header.split(',').any(|c| c == col),
+            "history.csv lacks {col}"
+        );
+    }
+    for f in [
+        "stress_strain.png",
+        "snapshots.pvd",
+        "snapshots/peak.vtu",
+        "snapshots/end_cracks.vtp",
+    ] {
+        assert!(whole.join(f).exists(), "{f} missing");
+    }
+    // interrupted (as by Ctrl-C) in the middle of loading, then resumed
+    let steps = s["steps"].as_u64().unwrap();
+    let part = dir.join("part");
+    let o = ucs(
+        &part,
+        &[],
+        &[("GBDEM_TEST_INTERRUPT_AT_STEP", &(steps / 2).to_string())],
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(part.join("checkpoint.gbdem").exists());
+    let o = gbdem()
+        .args(["ucs", "--quiet", "--resume", part.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["history.csv", "cracks.csv"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(part.join(f)).unwrap();
+        assert!(
+            a == b,
+            "{f} of the resumed run differs from the uninterrupted one"
+        );
+    }
+    let t = json(&part.join("summary.json"));
+    assert_eq!(s["ucs_mpa"], t["ucs_mpa"]);
+    assert_eq!(s["steps"], t["steps"]);
+    // analyze recomputes the outputs from the finished run
+    let o = run(&["analyze", "--quiet", whole.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json(&whole.join("summary.json"))["ucs_mpa"], s["ucs_mpa"]);
+}
+
+/// A bonded specimen that cannot break gives E and ν that change by less than 2 % when the
+/// platen speed is halved (the loading is quasi-static).
+#[test]
+fn elastic_moduli_do_not_depend_on_the_platen_speed() {
+    let dir = temp_dir("elastic");
+    let spec = dir.join("spec");
+    let o = run(&[
+        "specimen",
+        "--quick",
+        "--quiet",
+        "--out",
+        spec.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let strong: Vec<String> = ["quartz", "feldspar", "clay", "other"]
+        .iter()
+        .flat_map(|m| {
+            [
+                format!("minerals.{m}.pb_ten_mpa=1e5"),
+                format!("minerals.{m}.pb_coh_mpa=1e5"),
+            ]
+        })
+        .chain([
+            "interface.ten_mpa=1e5".to_string(),
+            "interface.coh_mpa=1e5".to_string(),
+        ])
+        .collect();
+    let mut moduli = Vec::new();
+    for (name, speed) in [("fast", "0.05"), ("slow", "0.025")] {
+        let out = dir.join(name);
+        let mut args: Vec<String> = vec![
+            "--specimen".into(),
+            spec.to_str().unwrap().into(),
+            "--set".into(),
+            format!("loading.platen_speed_m_s={speed}"),
+            "--set".into(),
+            "loading.max_axial_strain=0.0015".into(),
+        ];
+        for s in &strong {
+            args.push("--set".into());
+            args.push(s.clone());
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = ucs(&out, &refs, &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s = json(&out.join("summary.json"));
+        assert_eq!(
+            s["cracks"]["total"].as_u64(),
+            Some(0),
+            "the specimen must stay elastic"
+        );
+        moduli.push((
+            s["young_gpa"].as_f64().unwrap(),
+            s["poisson"].as_f64().unwrap(),
+        ));
+    }
+    let (e1, n1) = moduli[0];
+    let (e2, n2) = moduli[1];
+    assert!(((e1 - e2) / e2).abs() < 0.02, "E {e1} vs {e2}");
+    assert!(((n1 - n2) / n2).abs() < 0.02, "ν {n1} vs {n2}");
+}

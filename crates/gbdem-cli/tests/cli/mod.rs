@@ -1,0 +1,39 @@
+//! Test modules and the helpers they share.
+
+mod config_errors;
+mod lab_runs;
+mod specimen;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Path of the built `gbdem` binary.
+pub fn gbdem() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gbdem"))
+}
+
+/// Run gbdem with `args` and return its output.
+pub fn run(args: &[&str]) -> Output {
+    gbdem().args(args).output().expect("gbdem runs")
+}
+
+/// A fresh temporary folder for one test.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gbdem-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Read a JSON file.
+pub fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(
+        &std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    )
+    .unwrap()
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
