@@ -18,9 +18,14 @@
 //! * [`stress_strain`]: compression-curve peak, tangent/secant E and ν, volumetric strain,
 //!   and σci/σcd by crack count, volumetric reversal, crack volumetric strain and lateral
 //!   strain response, alone or side by side (§8.1, §11, §13).
+//! * [`ae`]: acoustic-emission events clustered from cracks, with moment tensors, magnitudes,
+//!   Hudson source types and the b-value (§12).
+//! * [`crack_stats`]: crack classes, height zones and the orientation distribution (§9).
 //! * [`error`]: the error type.
 
+pub mod ae;
 pub mod bvalue;
+pub mod crack_stats;
 pub mod error;
 pub mod fit;
 pub mod moment_tensor;

@@ -5,8 +5,10 @@
 //! when the specimen bulges.
 //!
 //! **Lateral-strain gauges (UCS).** At the start of loading the gauges are the particles of
-//! the surface shell of the mid-height band: centre within `gauge_band`·h/2 of mid-height and
-//! outer surface within two mean particle diameters of the specimen surface. Each gauge's
+//! the surface shell of the mid-height band: centre within `gauge_band`·h/2 of mid-height,
+//! outer surface within two mean particle diameters of the specimen surface, and held by at
+//! least [`MIN_GAUGE_BONDS`] intact bonds or bonded joints (so that loose surface particles,
+//! which drift outward on their own, do not count). Each gauge's
 //! outward unit direction e (radial for a cylinder, the face normal for a prism), its starting
 //! position x₀ and its starting distance ρ₀ from the axis (or mid-plane) are stored. The
 //! lateral strain is the least-squares radial strain of the shell,
@@ -15,6 +17,27 @@
 
 use gbdem_engine::{Vec3, WallShape, World};
 use serde::{Deserialize, Serialize};
+
+/// Fewest intact bonds (parallel bonds plus bonded joints) a gauge particle must have.
+pub const MIN_GAUGE_BONDS: u32 = 3;
+
+/// Number of intact bonds and bonded joints of every particle.
+pub fn bond_counts(world: &World) -> Vec<u32> {
+    let mut n = vec![0u32; world.particles.len()];
+    for b in &world.contacts.bonds {
+        if b.status == gbdem_engine::models::parallel_bond::BondStatus::Intact {
+            n[b.i as usize] += 1;
+            n[b.j as usize] += 1;
+        }
+    }
+    for j in &world.contacts.joints {
+        if j.state.bonded {
+            n[j.i as usize] += 1;
+            n[j.j as usize] += 1;
+        }
+    }
+    n
+}
 
 /// Lateral-strain gauge particles.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -36,6 +59,7 @@ impl Gauges {
     /// `z0` and `z1` (m).
     pub fn cylinder(world: &World, radius: f64, z0: f64, z1: f64, band: f64) -> Self {
         let p = &world.particles;
+        let bonds = bond_counts(world);
         let mean_d = 2.0 * p.radius.iter().sum::<f64>() / p.len().max(1) as f64;
         let mid = 0.5 * (z0 + z1);
         let half = 0.5 * band * (z1 - z0);
@@ -43,7 +67,10 @@ impl Gauges {
             reference: radius,
             ..Default::default()
         };
-        for i in 0..p.len() {
+        for (i, &nb) in bonds.iter().enumerate() {
+            if nb < MIN_GAUGE_BONDS {
+                continue;
+            }
             let x = p.pos[i];
             let rho = (x.x * x.x + x.y * x.y).sqrt();
             if (x.z - mid).abs() <= half && rho + p.radius[i] >= radius - 2.0 * mean_d && rho > 0.0
@@ -70,6 +97,7 @@ impl Gauges {
         band: f64,
     ) -> Self {
         let p = &world.particles;
+        let bonds = bond_counts(world);
         let mean_d = 2.0 * p.radius.iter().sum::<f64>() / p.len().max(1) as f64;
         let mid = 0.5 * (z0 + z1);
         let half = 0.5 * band * (z1 - z0);
@@ -77,7 +105,10 @@ impl Gauges {
             reference: 0.25 * ((x1 - x0) + (y1 - y0)),
             ..Default::default()
         };
-        for i in 0..p.len() {
+        for (i, &nb) in bonds.iter().enumerate() {
+            if nb < MIN_GAUGE_BONDS {
+                continue;
+            }
             let x = p.pos[i];
             if (x.z - mid).abs() > half {
                 continue;

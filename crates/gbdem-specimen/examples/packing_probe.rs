@@ -34,6 +34,19 @@ fn main() {
         world.params.skin = skin;
         world.invalidate();
     }
+    {
+        let c = &world.contacts.pairs;
+        let mut d: Vec<u32> = (0..c.len()).map(|k| c.j[k] - c.i[k]).collect();
+        d.sort_unstable();
+        let n = d.len();
+        eprintln!(
+            "|j-i| median {} p90 {} p99 {} max {}",
+            d[n / 2],
+            d[n * 9 / 10],
+            d[n * 99 / 100],
+            d[n - 1]
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new().build().unwrap();
     let s = pool.install(|| {
         world.run(50).unwrap();

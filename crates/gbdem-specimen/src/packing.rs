@@ -311,8 +311,7 @@ pub fn make_packing(
         centres.push(random_centre(vessel, 0.5 * d * s0, &mut rng));
     }
     // memory locality: order particles by grid cell
-    let grid = CellGrid::build(&centres, params.diameter_max);
-    let order: Vec<usize> = grid.cell_order().iter().map(|&i| i as usize).collect();
+    let order = morton_order(&centres, params.diameter_max);
     let mut particles = ParticleSet::new();
     for &k in &order {
         particles.push(centres[k], 0.5 * diameters[k] * s0, params.density, 0);
@@ -380,6 +379,12 @@ pub fn make_packing(
     {
         *v = Vec3::ZERO;
     }
+    // Particles moved during genesis: put them back in Morton order for memory locality.
+    // The genesis contacts are frictionless, so no contact history is lost by rebuilding
+    // the contact list from the permuted particles.
+    let order = morton_order(&world.particles.pos, params.diameter_max);
+    world.particles.permute(&order);
+    world.contacts = Default::default();
     world.invalidate();
     world.prepare()?;
 
@@ -477,6 +482,34 @@ fn count_floaters(world: &World, min_contacts: u32) -> Vec<usize> {
         .filter(|(_, c)| **c < min_contacts)
         .map(|(i, _)| i)
         .collect()
+}
+
+/// Particle order along a Morton (Z-order) curve of cells of edge `cell` (m): particles close
+/// in space get close indices, which keeps the force pass in cache. Ties keep index order.
+pub fn morton_order(pos: &[Vec3], cell: f64) -> Vec<usize> {
+    fn spread(v: u64) -> u64 {
+        // insert two zero bits between the low 21 bits of v
+        let mut x = v & 0x1f_ffff;
+        x = (x | x << 32) & 0x1f00000000ffff;
+        x = (x | x << 16) & 0x1f0000ff0000ff;
+        x = (x | x << 8) & 0x100f00f00f00f00f;
+        x = (x | x << 4) & 0x10c30c30c30c30c3;
+        (x | x << 2) & 0x1249249249249249
+    }
+    let lo = pos
+        .iter()
+        .fold(Vec3::splat(f64::INFINITY), |a, p| a.min(*p));
+    let mut keyed: Vec<(u64, usize)> = pos
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let c = ((*p - lo) / cell).max(Vec3::ZERO);
+            let key = spread(c.x as u64) | spread(c.y as u64) << 1 | spread(c.z as u64) << 2;
+            (key, i)
+        })
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 /// Bounding box of a vessel with a margin, the simulation domain used for its specimen (m).

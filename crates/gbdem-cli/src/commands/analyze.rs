@@ -34,8 +34,19 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
         state.seed,
         &dir.join("material.toml"),
     )?;
+    let preset: gbdem_analysis::ae::AePreset = args.ae_preset.parse().map_err(|e| {
+        input(format!(
+            "--ae-preset: {e} (choose hazzard-young, zhao2021 or yade)"
+        ))
+    })?;
     let summary = summarize(&state.run, &ThresholdConfig::default());
-    outputs::write_lab_outputs(dir, &state, &summary, &model)?;
+    outputs::write_lab_outputs(
+        dir,
+        &state,
+        &summary,
+        &model,
+        &gbdem_analysis::ae::AeConfig::preset(preset),
+    )?;
     if !args.quiet {
         eprintln!("re-analysed {}", dir.display());
     }

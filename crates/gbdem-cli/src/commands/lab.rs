@@ -157,7 +157,13 @@ fn run_case(
     };
     drive(dir, &mut state, quiet)?;
     let summary = summarize(&state.run, &ThresholdConfig::default());
-    outputs::write_lab_outputs(dir, &state, &summary, model)?;
+    outputs::write_lab_outputs(
+        dir,
+        &state,
+        &summary,
+        model,
+        &gbdem_analysis::ae::AeConfig::default(),
+    )?;
     gbdem_io::atomic::write_atomic(
         &done_file,
         serde_json::to_string_pretty(&summary)?.as_bytes(),

@@ -126,18 +126,70 @@ fn frame(dir: &Path, k: usize, n: usize) -> Result<Vec<Vec3>> {
         .collect())
 }
 
-/// Write summary.json, history.csv, cracks.csv, the stress–strain figure and CSV, and the
-/// snapshots; then remove frames.bin.
+/// Elastic wave speeds of the specimen for the AE duration windows: from the measured E and ν
+/// when the test gives them, else from the fraction-weighted mineral contact moduli (E* + Ē*)
+/// and ν = 0.25 (documented fallback, e.g. for the Brazilian test), with the bulk density of
+/// the specimen ρ_solid·(1 − n).
+fn wave_speeds(
+    state: &RunState,
+    s: &LabSummary,
+    model: &Model,
+) -> Result<gbdem_analysis::ae::WaveSpeeds> {
+    let run = &state.run;
+    let mass: f64 = run.world.particles.mass.iter().sum();
+    let solid: f64 = run.world.particles.solid_volume();
+    let porosity = serde_json::from_str::<serde_json::Value>(&state.specimen_summary)
+        .ok()
+        .and_then(|v| v["porosity"].as_f64())
+        .unwrap_or(0.38);
+    let density = mass / solid * (1.0 - porosity);
+    let fallback_e: f64 = model
+        .config
+        .gbm
+        .minerals
+        .iter()
+        .map(|x| x.fraction * (x.linear.emod + x.bond.emod))
+        .sum();
+    let e = s.young_tangent.filter(|e| *e > 0.0).unwrap_or(fallback_e);
+    let nu = s.poisson.filter(|n| *n > -0.9 && *n < 0.49).unwrap_or(0.25);
+    Ok(gbdem_analysis::ae::WaveSpeeds::from_elastic(
+        e, nu, density,
+    )?)
+}
+
+/// Write summary.json, history.csv, cracks.csv, the crack and AE analysis (with `ae`), the
+/// stress–strain figure and CSV, and the snapshots; then remove frames.bin.
 pub fn write_lab_outputs(
     dir: &Path,
     state: &RunState,
     s: &LabSummary,
     model: &Model,
+    ae: &gbdem_analysis::ae::AeConfig,
 ) -> Result<()> {
     let run = &state.run;
     let names = model.config.mineral_names();
-    write_json(&dir.join("summary.json"), &summary_json(state, s, model))?;
-    gbdem_io::report::history::write_history(dir.join("history.csv"), &run.history, &names, &[])?;
+    let waves = wave_speeds(state, s, model)?;
+    let analysis = gbdem_io::report::analysis::write_analysis(
+        dir,
+        run,
+        &names,
+        &model.config.mineral_colors,
+        ae,
+        waves,
+    )?;
+    let mut summary = summary_json(state, s, model);
+    summary["ae_events"] = json!(analysis.summary.ae.events);
+    summary["ae_source_regions"] = serde_json::to_value(analysis.summary.ae.source_regions)?;
+    summary["b_value"] = json!(analysis.summary.ae.b_value);
+    summary["crack_analysis"] = serde_json::to_value(&analysis.summary)?;
+    write_json(&dir.join("summary.json"), &summary)?;
+    let extra = analysis.history_columns.extra();
+    gbdem_io::report::history::write_history(
+        dir.join("history.csv"),
+        &run.history,
+        &names,
+        &extra,
+    )?;
     gbdem_io::report::cracks::write_cracks(dir.join("cracks.csv"), &run.cracks, &names)?;
     // stress–strain figure (strain in per cent) and its data
     let h = &run.history;

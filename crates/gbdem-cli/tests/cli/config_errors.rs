@@ -30,10 +30,13 @@ fn preset_prints_a_valid_material_file() {
     assert!(out.status.success(), "{}", stderr(&out));
 }
 
+/// An edit of the preset text.
+type Edit = Box<dyn Fn(String) -> String>;
+
 #[test]
 fn validation_errors_name_the_key() {
     let dir = temp_dir("validation");
-    let cases: Vec<(&str, Box<dyn Fn(String) -> String>, Vec<&str>)> = vec![
+    let cases: Vec<(&str, Edit, Vec<&str>)> = vec![
         (
             "fractions.toml",
             Box::new(|t: String| t.replacen("fraction = 0.384", "fraction = 0.5", 1)),

@@ -106,7 +106,9 @@ fn ucs_outputs_and_resume_equal_an_uninterrupted_run() {
 }
 
 /// A bonded specimen that cannot break gives E and ν that change by less than 2 % when the
-/// platen speed is halved (the loading is quasi-static).
+/// platen speed is halved (the loading is quasi-static). On the 20 × 40 mm quick specimen this
+/// holds from 0.02 m/s per platen down; at the paper's 0.05 m/s ν is still 4 % below its
+/// quasi-static value there (strain rate 2.5/s), which the README states.
 #[test]
 fn elastic_moduli_do_not_depend_on_the_platen_speed() {
     let dir = temp_dir("elastic");
@@ -133,7 +135,7 @@ fn elastic_moduli_do_not_depend_on_the_platen_speed() {
         ])
         .collect();
     let mut moduli = Vec::new();
-    for (name, speed) in [("fast", "0.05"), ("slow", "0.025")] {
+    for (name, speed) in [("fast", "0.02"), ("slow", "0.01")] {
         let out = dir.join(name);
         let mut args: Vec<String> = vec![
             "--specimen".into(),

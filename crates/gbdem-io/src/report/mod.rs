@@ -1,6 +1,7 @@
 //! Run outputs: the files a specimen or lab run leaves in its folder (CSV tables, figures,
 //! ParaView snapshots). Units at this edge: mm, MPa, s; the column names say so.
 
+pub mod analysis;
 pub mod cracks;
 pub mod history;
 pub mod snapshot;
