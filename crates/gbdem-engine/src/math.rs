@@ -75,43 +75,6 @@ impl Tilt {
         }
     }
 
-    /// The tilt of a branch vector that now has unit direction `n` and length `dist` (m) and
-    /// changed by `delta` (m) during the step, i.e. from d − delta to d.
-    ///
-    /// With q = n × delta and s = dist − delta·n, the old branch vector has length
-    /// √(s² + |q|²), so axis = q/|d_old| and cos = s/|d_old|. For the small turns of one
-    /// step (|q|²/s² < 1e-6) the square root and the second division are replaced by series
-    /// whose error is below 1e-18 relative; larger turns are computed exactly.
-    #[inline(always)]
-    pub fn from_step(n: Vec3, dist: f64, delta: Vec3) -> Self {
-        let q = n.cross(delta);
-        let s = dist - delta.dot(n);
-        let q2 = q.length_squared();
-        let inv_s = 1.0 / s;
-        let x = q2 * inv_s * inv_s;
-        if x < 1e-6 && s > 0.0 {
-            // 1/√(1+x) and 1 − 1/√(1+x) by their series
-            let inv_len = inv_s * (1.0 - x * (0.5 - x * (0.375 - x * 0.3125)));
-            let e = x * (0.5 - x * (0.375 - x * 0.3125));
-            Tilt {
-                axis: q * inv_len,
-                cos: 1.0 - e,
-                inv_one_plus_cos: 0.5 * (1.0 + e * (0.5 + e * 0.25)),
-            }
-        } else {
-            let len = (s * s + q2).sqrt();
-            if len == 0.0 {
-                return Tilt::NONE;
-            }
-            let c = s / len;
-            Tilt {
-                axis: q / len,
-                cos: c,
-                inv_one_plus_cos: if c > -0.5 { 1.0 / (1.0 + c) } else { 0.0 },
-            }
-        }
-    }
-
     /// Rotate `v` by the tilt.
     #[inline(always)]
     pub fn rotate(&self, v: Vec3) -> Vec3 {
@@ -202,19 +165,16 @@ mod tests {
     }
 
     #[test]
-    fn tilt_from_step_equals_exact_tilt() {
-        let d_old = Vec3::new(1.3e-3, 0.2e-3, -0.1e-3);
-        for scale in [1e-12, 1e-9, 1e-6, 1e-4, 1e-2] {
-            let delta = Vec3::new(0.3, -0.7, 0.4) * scale;
-            let d = d_old + delta;
-            let n = d.normalize();
-            let fast = Tilt::from_step(n, d.length(), delta);
-            let exact = Tilt::between(d_old.normalize(), n);
+    fn tilt_between_matches_rotate_between() {
+        let from = Vec3::new(1.0, 0.2, -0.1).normalize();
+        for turn in [1e-9, 1e-6, 1e-3, 0.3] {
+            let to = (from + Vec3::new(0.1, -0.4, 0.7) * turn).normalize();
             let v = Vec3::new(0.0, 1.0, 2.0);
-            let (a, b) = (fast.rotate(v), exact.rotate(v));
+            let a = Tilt::between(from, to).rotate(v);
+            let b = rotate_between(v, from, to);
             assert!(
                 (a - b).length() < 1e-14,
-                "scale {scale}: {:e}",
+                "turn {turn}: {:e}",
                 (a - b).length()
             );
         }
