@@ -207,6 +207,8 @@ pub struct GrainMap {
     pub grain_mineral: Vec<u8>,
     /// Mineral names (index = mineral id).
     pub mineral_names: Vec<String>,
+    /// Seed position of each grain (m).
+    pub seeds: Vec<gbdem_engine::Vec3>,
 }
 
 /// Mean-one strength factor.
@@ -432,6 +434,7 @@ pub fn assemble(
             smooth_joints: report.smooth_joints,
         },
         GrainMap {
+            seeds: structure.seeds.iter().map(|s| s.position).collect(),
             particle_grain: structure.particle_grain,
             grain_mineral: structure.grain_mineral,
             mineral_names: structure.mineral_names,

@@ -1,0 +1,195 @@
+//! Specimen assembly tests: joint normals are the Laguerre facet normals, scatter is
+//! reproducible and independent of the thread count, and the inter-grain option works.
+
+use gbdem_engine::LinearMaterial;
+use gbdem_specimen::gbm::{
+    BondModel, BoundaryModel, GbmModel, GrainSettings, InterfaceModel, JointNormal,
+    JointStiffnessRule, MineralModel, Scatter,
+};
+use gbdem_specimen::grains::{GrainSizing, Tessellation};
+use gbdem_specimen::{EngineSettings, PackingParams, Specimen, Vessel, make_specimen};
+
+fn model(scatter: Scatter, boundary: BoundaryModel) -> GbmModel {
+    let mineral = |name: &str, fraction: f64, size_mm: f64, emod_gpa: f64, ten: f64| MineralModel {
+        name: name.into(),
+        fraction,
+        crystal_size: size_mm * 1e-3,
+        crystal_size_half_range: 1e-3,
+        density: 2650.0,
+        linear: LinearMaterial::new(emod_gpa * 1e9, 3.0, 0.4),
+        bond: BondModel {
+            emod: emod_gpa * 1e9,
+            kratio: 3.0,
+            rmul: 1.0,
+            mcf: 1.0,
+            ten: ten * 1e6,
+            coh: 0.7 * ten * 1e6,
+            fa_deg: 20.0,
+        },
+    };
+    GbmModel {
+        minerals: vec![
+            mineral("hard", 0.5, 2.5, 1.0, 16.0),
+            mineral("soft", 0.5, 2.0, 1.1, 7.0),
+        ],
+        interface: InterfaceModel {
+            boundary,
+            linear: LinearMaterial::new(1.5e9, 3.0, 0.65),
+            bond: BondModel {
+                emod: 1.5e9,
+                kratio: 3.0,
+                rmul: 1.0,
+                mcf: 1.0,
+                ten: 3.8e6,
+                coh: 3.5e6,
+                fa_deg: 33.0,
+            },
+            joint_fric: 0.65,
+            joint_dilation_deg: 0.0,
+            joint_stiffness: JointStiffnessRule::SumOfModuli,
+            joint_normal: JointNormal::Facet,
+        },
+        grains: GrainSettings {
+            sizing: GrainSizing::CrystalSize,
+            tessellation: Tessellation::Laguerre,
+        },
+        install_gap: 0.0,
+        scatter,
+        scatter_stiffness: true,
+    }
+}
+
+fn specimen(m: &GbmModel, threads: usize) -> Specimen {
+    let vessel = Vessel::Prism {
+        width: 9e-3,
+        depth: 9e-3,
+        height: 9e-3,
+    };
+    let packing = PackingParams {
+        max_phase_steps: 800,
+        ..PackingParams::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        make_specimen(
+            &vessel,
+            &packing,
+            m,
+            LinearMaterial::new(1.5e9, 1.0, 0.0),
+            &EngineSettings::default(),
+            7,
+        )
+        .unwrap()
+    })
+}
+
+#[test]
+fn joints_carry_the_facet_normal_and_bonds_sit_inside_grains() {
+    let s = specimen(&model(Scatter::None, BoundaryModel::SmoothJoint), 2);
+    assert!(s.gbm.smooth_joints > 0 && s.gbm.parallel_bonds > 0);
+    let p = &s.world.particles;
+    for j in &s.world.contacts.joints {
+        let (gi, gj) = (p.grain[j.i as usize], p.grain[j.j as usize]);
+        assert_ne!(gi, gj, "a joint must join two grains");
+        // the Laguerre facet normal: exactly the seed-to-seed direction, from particle 1's grain
+        // to particle 2's
+        let d = s.grains.seeds[gj as usize] - s.grains.seeds[gi as usize];
+        let expected = d / d.length();
+        assert_eq!(j.state.normal, expected);
+    }
+    for b in &s.world.contacts.bonds {
+        assert_eq!(
+            p.grain[b.i as usize], p.grain[b.j as usize],
+            "a parallel bond must lie inside one grain"
+        );
+        let m = p.mineral[b.i as usize] as usize;
+        let expected = if m == 0 { 16e6 } else { 7e6 };
+        assert!(
+            (b.params.ten - expected).abs() < 1e-6,
+            "bond strength of mineral {m}"
+        );
+    }
+    assert_eq!(
+        s.gbm.parallel_bonds + s.gbm.smooth_joints,
+        s.gbm.intra_bonds + s.gbm.boundary_bonds
+    );
+}
+
+#[test]
+fn interface_bond_option_puts_parallel_bonds_on_grain_boundaries() {
+    let s = specimen(&model(Scatter::None, BoundaryModel::ParallelBond), 1);
+    assert_eq!(s.gbm.smooth_joints, 0);
+    let p = &s.world.particles;
+    let boundary = s
+        .world
+        .contacts
+        .bonds
+        .iter()
+        .filter(|b| p.grain[b.i as usize] != p.grain[b.j as usize]);
+    let mut n = 0;
+    for b in boundary {
+        assert!((b.params.ten - 3.8e6).abs() < 1e-6);
+        n += 1;
+    }
+    assert_eq!(n, s.gbm.boundary_bonds);
+}
+
+#[test]
+fn weibull_scatter_is_reproducible_and_thread_independent() {
+    let m = model(
+        Scatter::Weibull { modulus: 4.0 },
+        BoundaryModel::SmoothJoint,
+    );
+    let a = specimen(&m, 1);
+    let b = specimen(&m, 2);
+    let strengths = |s: &Specimen| -> Vec<u64> {
+        s.world
+            .contacts
+            .bonds
+            .iter()
+            .flat_map(|b| [b.params.ten.to_bits(), b.params.kn.to_bits()])
+            .collect()
+    };
+    assert_eq!(
+        strengths(&a),
+        strengths(&b),
+        "scatter differs between 1 and 2 threads"
+    );
+    // the factors have mean 1 and a spread
+    let p = &a.world.particles;
+    let factors: Vec<f64> = a
+        .world
+        .contacts
+        .bonds
+        .iter()
+        .map(|b| {
+            b.params.ten
+                / if p.mineral[b.i as usize] == 0 {
+                    16e6
+                } else {
+                    7e6
+                }
+        })
+        .collect();
+    let n = factors.len() as f64;
+    let mean = factors.iter().sum::<f64>() / n;
+    let sd = (factors.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n).sqrt();
+    assert!(n > 50.0);
+    assert!(
+        (mean - 1.0).abs() < 4.0 * 0.28 / n.sqrt() + 0.02,
+        "mean factor {mean}"
+    );
+    // Weibull modulus 4: coefficient of variation ≈ 0.28
+    assert!((sd - 0.28).abs() < 0.08, "spread {sd}");
+    let c = specimen(&model(Scatter::None, BoundaryModel::SmoothJoint), 1);
+    assert!(
+        c.world
+            .contacts
+            .bonds
+            .iter()
+            .all(|b| b.params.ten == 16e6 || b.params.ten == 7e6)
+    );
+}
