@@ -205,8 +205,14 @@ impl Interactions {
     pub(crate) fn merge_pairs(&mut self, candidates: &[(u32, u32)]) {
         let old = std::mem::take(&mut self.pairs);
         let mut new = PairSet::default();
-        let cap = candidates.len() + self.bonds.len() / 8 + 16;
+        let cap = candidates.len() + self.bonds.len() / 8 + self.joints.len() / 8 + 16;
         new.i.reserve(cap);
+        new.j.reserve(cap);
+        new.model.reserve(cap);
+        new.link.reserve(cap);
+        new.shear.reserve(cap);
+        new.force.reserve(cap);
+        new.torque_j.reserve(cap);
         let (mut a, mut b) = (0usize, 0usize);
         while a < old.len() || b < candidates.len() {
             let ka = if a < old.len() { old.key(a) } else { u64::MAX };

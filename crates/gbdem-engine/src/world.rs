@@ -455,6 +455,64 @@ impl World {
         }
     }
 
+    /// Heap memory held by the world's arrays (bytes): particles, pairs, bonds, joints, wall
+    /// pairs, indices and events (capacities, not lengths).
+    pub fn memory_bytes(&self) -> usize {
+        fn v<T>(x: &Vec<T>) -> usize {
+            x.capacity() * std::mem::size_of::<T>()
+        }
+        let p = &self.particles;
+        let c = &self.contacts;
+        let particles = v(&p.pos)
+            + v(&p.vel)
+            + v(&p.angvel)
+            + v(&p.radius)
+            + v(&p.density)
+            + v(&p.mass)
+            + v(&p.inertia)
+            + v(&p.inv_mass)
+            + v(&p.inv_inertia)
+            + v(&p.material)
+            + v(&p.group)
+            + v(&p.grain)
+            + v(&p.mineral)
+            + v(&p.flags)
+            + v(&p.force)
+            + v(&p.torque);
+        let pairs = &c.pairs;
+        let pair_bytes = v(&pairs.i)
+            + v(&pairs.j)
+            + v(&pairs.model)
+            + v(&pairs.link)
+            + v(&pairs.shear)
+            + v(&pairs.force)
+            + v(&pairs.torque_j);
+        let walls = &c.walls;
+        let wall_bytes = v(&walls.particle)
+            + v(&walls.wall)
+            + v(&walls.shear)
+            + v(&walls.force)
+            + v(&walls.torque)
+            + v(&walls.normal)
+            + v(&walls.kn);
+        let index = v(&c.row_start)
+            + v(&c.col_start)
+            + v(&c.col)
+            + v(&c.wall_start)
+            + v(&c.chunk_rows)
+            + v(&c.row_force)
+            + v(&c.row_torque)
+            + v(&c.reference_pos);
+        particles
+            + pair_bytes
+            + wall_bytes
+            + index
+            + v(&c.bonds)
+            + v(&c.joints)
+            + v(&self.events)
+            + v(&self.loads)
+    }
+
     /// Number of active contacts of every particle (touching or bonded ball–ball pairs, closed or
     /// bonded joints, touching walls) in the last force pass.
     pub fn contact_counts(&self) -> Vec<u32> {

@@ -3,7 +3,6 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use gbdem_engine::LinearMaterial;
 use gbdem_specimen::bench::{BenchModel, bench_world};
 
 use crate::cli::BenchArgs;
@@ -33,7 +32,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let t0 = Instant::now();
     let mut world = bench_world(args.particles, model, args.seed)?;
     let setup = t0.elapsed().as_secs_f64();
-    let _ = LinearMaterial::new(1.0, 1.0, 0.0);
     world.run(args.warmup)?;
     let t = Instant::now();
     world.run(args.steps)?;
@@ -44,6 +42,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let pps = particles as f64 * steps as f64 / seconds;
     let cps = contacts as f64 * steps as f64 / seconds;
     let threads = crate::threads::current();
+    let bytes_per_particle = world.memory_bytes() as f64 / particles as f64;
     if args.json {
         let v = serde_json::json!({
             "particles": particles,
@@ -56,6 +55,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             "model": model.name(),
             "setup_seconds": setup,
             "dt_s": world.dt(),
+            "pairs": world.contacts.pairs.len(),
+            "bytes_per_particle": bytes_per_particle,
         });
         println!("{v}");
     } else {
@@ -68,6 +69,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         println!("particle-steps/s      {pps:.3e}");
         println!("contact-steps/s       {cps:.3e}");
         println!("setup seconds         {setup:.1}");
+        println!("memory per particle   {bytes_per_particle:.0} B (engine state)");
     }
     Ok(())
 }

@@ -49,7 +49,7 @@ pub struct RunState {
 }
 
 /// The plan of a command, written as `run.json` so `--resume` can redo it.
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 struct Plan {
     command: String,
     material: String,
@@ -383,16 +383,45 @@ fn confinement_dir(dir: &Path, c_mpa: f64) -> PathBuf {
     dir.join(format!("sigma3_{c_mpa}mpa"))
 }
 
+/// The specimen a series of tests shares: the one given with `--specimen`, else one generated
+/// once into `dir/<name>` (reused when it is already there, e.g. on `--resume`).
+fn shared_specimen(
+    dir: &Path,
+    name: &str,
+    plan: &Plan,
+    model: &Model,
+    disc: bool,
+    quiet: bool,
+) -> Result<PathBuf> {
+    if let (Some(p), false) = (&plan.specimen, disc) {
+        return Ok(p.clone());
+    }
+    let folder = dir.join(name);
+    if !folder.join(specimen::SPECIMEN_FILE).exists() {
+        if !quiet {
+            eprintln!(
+                "generating the {} {} (seed {}) …",
+                model.name,
+                if disc { "disc" } else { "specimen" },
+                model.seed
+            );
+        }
+        std::fs::create_dir_all(&folder)?;
+        let t = Instant::now();
+        let s = specimen::build(model, disc)?;
+        specimen::write_outputs(&folder, &s, model, t.elapsed().as_secs_f64())?;
+    }
+    Ok(folder)
+}
+
 fn triaxial_series(
     dir: &Path,
     plan: &Plan,
     model: &Model,
     quiet: bool,
 ) -> Result<(Vec<LabSummary>, serde_json::Value)> {
-    let source = match &plan.specimen {
-        Some(p) => Source::Reuse(p),
-        None => Source::Generate,
-    };
+    let shared = shared_specimen(dir, "specimen", plan, model, false, quiet)?;
+    let source = Source::Reuse(&shared);
     let mut out = Vec::new();
     for &c in &plan.confinements_mpa {
         let s = run_case(
@@ -457,20 +486,27 @@ pub fn characterize(args: &TriaxialArgs) -> Result<()> {
     let confinements = confinement_list(args)?;
     let (dir, plan, model) = start(&args.lab, "characterize", confinements)?;
     let quiet = args.lab.out.quiet;
-    let source = match &plan.specimen {
-        Some(p) => Source::Reuse(p),
-        None => Source::Generate,
-    };
-    let ucs = run_case(&dir.join("ucs"), TestKind::Ucs, &model, &source, quiet)?;
+    let cylinder = shared_specimen(&dir, "specimen", &plan, &model, false, quiet)?;
+    let disc = shared_specimen(&dir, "disc", &plan, &model, true, quiet)?;
+    let ucs = run_case(
+        &dir.join("ucs"),
+        TestKind::Ucs,
+        &model,
+        &Source::Reuse(&cylinder),
+        quiet,
+    )?;
     let bts = run_case(
         &dir.join("brazilian"),
         TestKind::Brazilian,
         &model,
-        &Source::Generate,
+        &Source::Reuse(&disc),
         quiet,
     )?;
-    let tri_dir = dir.join("triaxial");
-    let (runs, fit) = triaxial_series(&tri_dir, &plan, &model, quiet)?;
+    let tri_plan = Plan {
+        specimen: Some(cylinder.clone()),
+        ..plan.clone()
+    };
+    let (runs, fit) = triaxial_series(&dir.join("triaxial"), &tri_plan, &model, quiet)?;
     let table = outputs::table1(&ucs, &bts, &fit, &model);
     outputs::write_table1(&dir, &table, &runs, &fit, &plan_seed(&plan))?;
     println!("{}", outputs::table1_text(&table));
