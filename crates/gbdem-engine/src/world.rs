@@ -272,6 +272,14 @@ impl World {
         if !self.ready {
             self.prepare()?;
         }
+        if gap_tolerance > 0.0 && gap_tolerance >= self.params.skin {
+            // the neighbour list must hold every pair within the installation gap
+            let skin = self.params.skin;
+            self.params.skin = gap_tolerance * 1.01;
+            self.rebuild();
+            self.params.skin = skin;
+            self.force_pass(false);
+        }
         let mut new_bonds: Vec<ParallelBond> = Vec::new();
         let mut new_joints: Vec<SmoothJoint> = Vec::new();
         let mut report = InstallReport::default();

@@ -93,3 +93,31 @@ fn contact_history_survives_rebuild() {
     w.step().unwrap();
     assert!(w.contacts.pairs.shear[0].length() > before.length());
 }
+
+/// Bonds are installed at every pair within the installation gap, even one wider than the
+/// neighbour-list skin.
+#[test]
+fn installation_gap_wider_than_the_skin_is_honoured() {
+    use gbdem_engine::BondSpec;
+    use gbdem_engine::models::parallel_bond::BondParams;
+    let mut params = super::common::undamped(1e-9);
+    params.skin = 1e-5;
+    let mut w = super::common::two_balls(5e-5, 0.5, params);
+    w.prepare().unwrap();
+    let spec = |_: &gbdem_engine::BondCandidate, _: &mut rand_chacha::ChaCha8Rng| {
+        Some(BondSpec::Parallel(BondParams::from_deformability(
+            1e9, 2.0, 1.0, 1e-3, 1e-3, 1e6, 1e6, 10.0, 1.0,
+        )))
+    };
+    assert_eq!(
+        w.install_bonds(4e-5, spec).unwrap().parallel_bonds,
+        0,
+        "gap 50 µm > 40 µm"
+    );
+    assert_eq!(
+        w.install_bonds(6e-5, spec).unwrap().parallel_bonds,
+        1,
+        "gap 50 µm ≤ 60 µm"
+    );
+    assert_eq!(w.contacts.intact_bonds(), 1);
+}
