@@ -37,6 +37,84 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// Time the engine on a dense random packing and report contact-steps per second.
     Bench(BenchArgs),
+    /// Parameter sweep: one lab test over a list or grid of material values, several seeds.
+    Sweep(SweepArgs),
+    /// Calibrate micro-parameters against target properties (Nelder–Mead).
+    Calibrate(CalibrateArgs),
+    /// The seed paper's study end to end (Table 1, clay and grain-size sweeps) and its report.
+    Reproduce(ReproduceArgs),
+}
+
+/// Options of `gbdem sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep specification (TOML; see examples/sweep_clay.toml).
+    pub spec: PathBuf,
+    /// Output folder (default runs/sweep-NAME); run again with the same folder to continue.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Options of `gbdem calibrate`.
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    /// The calibration specification (TOML; see examples/calibrate_quick.toml).
+    pub spec: PathBuf,
+    /// Output folder (default runs/calibrate-NAME); run again with the same folder to continue.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Scale of `gbdem reproduce`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ScaleArg {
+    /// The material's quick specimen (20 × 40 mm), grain counts scaled by the volume ratio.
+    Quick,
+    /// The paper's 50 × 100 mm specimen (a long run).
+    Paper,
+}
+
+/// A part of `gbdem reproduce`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ReproducePart {
+    /// UCS, Brazilian and triaxial tests at the paper's parameters.
+    Table1,
+    /// The clay-fraction sweep (0.15 … 0.75).
+    Clay,
+    /// The grain-count sweep (25,000 … 500 grains).
+    Grains,
+}
+
+/// Options of `gbdem reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output folder (default runs/reproduce-SCALE); run again with the same folder to continue.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// quick (minutes) or paper (the full-size specimen, hours).
+    #[arg(long, value_enum, default_value = "quick")]
+    pub scale: ScaleArg,
+    /// Seeds per point (1, 2, …, N).
+    #[arg(long, default_value_t = 3)]
+    pub seeds: u64,
+    /// Built-in material file.
+    #[arg(long, default_value = "mudstone", conflicts_with = "config")]
+    pub preset: String,
+    /// Material file (TOML) instead of a preset.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Run only these parts (comma-separated; default all).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub only: Vec<ReproducePart>,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Options of `gbdem analyze`.
@@ -163,7 +241,14 @@ pub struct BenchArgs {
     /// Random seed of the packing.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Print one JSON object instead of text.
+    /// Time the same packing with each of these thread counts (comma-separated; default: the
+    /// `--threads` pool).
+    #[arg(long, value_delimiter = ',')]
+    pub thread_counts: Vec<usize>,
+    /// Repetitions of each timing; the best is reported.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
+    /// Print one JSON object per thread count instead of text.
     #[arg(long)]
     pub json: bool,
 }

@@ -1,4 +1,10 @@
 //! `gbdem bench`: time the engine on a dense random packing.
+//!
+//! The packing is made once; each thread count of `--thread-counts` (default: the `--threads`
+//! pool) then times the same packing from the same state: `--warmup` untimed steps, then
+//! `--steps` timed steps. Every timing is the best of `--repeat` repetitions. Throughput is
+//! reported as particle-steps and contact-steps per second, where contacts are the active
+//! ball–ball and ball–wall contacts at the end of the timed steps.
 
 use std::time::Instant;
 
@@ -22,6 +28,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if args.joints > 0.0 && !args.bonded {
         return Err(input("--joints needs --bonded"));
     }
+    if args.thread_counts.contains(&0) || args.repeat == 0 {
+        return Err(input("--thread-counts and --repeat must be at least 1"));
+    }
     let model = if !args.bonded {
         BenchModel::Linear
     } else if args.joints > 0.0 {
@@ -30,19 +39,62 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         BenchModel::Bonded
     };
     let t0 = Instant::now();
-    let mut world = bench_world(args.particles, model, args.seed)?;
+    let base = bench_world(args.particles, model, args.seed)?;
     let setup = t0.elapsed().as_secs_f64();
-    world.run(args.warmup)?;
-    let t = Instant::now();
-    world.run(args.steps)?;
-    let seconds = t.elapsed().as_secs_f64();
+    let counts = if args.thread_counts.is_empty() {
+        vec![crate::threads::current()]
+    } else {
+        args.thread_counts.clone()
+    };
+    for threads in counts {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let mut best: Option<(f64, gbdem_engine::World)> = None;
+        for _ in 0..args.repeat {
+            let mut world = base.clone();
+            let seconds = pool.install(|| -> Result<f64> {
+                world.run(args.warmup)?;
+                world.timings = Default::default();
+                let t = Instant::now();
+                world.run(args.steps)?;
+                Ok(t.elapsed().as_secs_f64())
+            })?;
+            if best.as_ref().is_none_or(|(s, _)| seconds < *s) {
+                best = Some((seconds, world));
+            }
+        }
+        let (seconds, world) = best.expect("at least one repetition");
+        report(args, &model, &world, threads, seconds, setup);
+    }
+    Ok(())
+}
+
+fn report(
+    args: &BenchArgs,
+    model: &BenchModel,
+    world: &gbdem_engine::World,
+    threads: usize,
+    seconds: f64,
+    setup: f64,
+) {
     let contacts = world.active_contacts() + world.active_wall_contacts();
     let particles = world.particles.len();
     let steps = args.steps;
     let pps = particles as f64 * steps as f64 / seconds;
     let cps = contacts as f64 * steps as f64 / seconds;
-    let threads = crate::threads::current();
     let bytes_per_particle = world.memory_bytes() as f64 / particles as f64;
+    let stages: serde_json::Map<String, serde_json::Value> = world
+        .timings
+        .entries()
+        .iter()
+        .map(|(name, s)| {
+            (
+                format!("{name}_ms_per_step"),
+                serde_json::json!(s * 1e3 / steps as f64),
+            )
+        })
+        .collect();
     if args.json {
         let v = serde_json::json!({
             "particles": particles,
@@ -57,6 +109,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             "dt_s": world.dt(),
             "pairs": world.contacts.pairs.len(),
             "bytes_per_particle": bytes_per_particle,
+            "stages": stages,
         });
         println!("{v}");
     } else {
@@ -70,6 +123,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         println!("contact-steps/s       {cps:.3e}");
         println!("setup seconds         {setup:.1}");
         println!("memory per particle   {bytes_per_particle:.0} B (engine state)");
+        for (name, s) in world.timings.entries() {
+            println!("  {name:<19} {:.3} ms/step", s * 1e3 / steps as f64);
+        }
+        println!();
     }
-    Ok(())
 }

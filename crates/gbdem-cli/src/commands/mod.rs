@@ -2,12 +2,15 @@
 
 pub mod analyze;
 mod bench;
+mod calibrate;
 mod check;
 pub mod common;
 pub mod lab;
 pub mod outputs;
 mod preset;
+mod reproduce;
 pub mod specimen;
+pub mod sweep;
 
 use gbdem_lab::TestKind;
 
@@ -25,5 +28,8 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Characterize(args) => lab::characterize(&args),
         Command::Analyze(args) => analyze::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
+        Command::Reproduce(args) => reproduce::run(&args),
     }
 }

@@ -3,6 +3,7 @@
 mod config_errors;
 mod lab_runs;
 mod specimen;
+mod studies;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

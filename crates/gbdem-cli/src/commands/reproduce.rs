@@ -1,0 +1,290 @@
+//! `gbdem reproduce --out DIR [--scale quick|paper]`: the seed paper's study end to end —
+//! the Table-1 tests at the paper's parameters (UCS, Brazilian, triaxial at the material's
+//! confinements), the clay-fraction sweep and the grain-count sweep, each with several seeds
+//! — then `report.md` and a self-contained `report.html` putting gbdem's numbers beside the
+//! paper's. Every run lives in its own folder under DIR, so an interrupted reproduction
+//! continues where it stopped when run again.
+//!
+//! Folders: `table1/seed<s>/{ucs,brazilian,triaxial_<σ3>mpa}`, `clay/` and `grains/` (sweep
+//! folders with `sweep.csv`, `points.csv`, `fits.json`), `figures/`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Result;
+use gbdem_studies::properties::LabRuns;
+use gbdem_studies::report::reproduce::{ReproduceData, reproduce_document};
+use gbdem_studies::reproduce::{
+    Scale, clay_study, clay_sweep, grain_study, grain_sweep, table1_study,
+};
+use gbdem_studies::spec::{MaterialRef, TestSpec};
+use gbdem_studies::{files, paper};
+
+use crate::cli::{ReproduceArgs, ReproducePart, ScaleArg};
+use crate::commands::common::version;
+use crate::commands::sweep::{
+    Job, JobResult, finish_sweep, model_args, prepare_study_dir, run_jobs, study_error, sweep_jobs,
+    validate_jobs,
+};
+use crate::exit::input;
+
+const MARKER: &str = "reproduce.json";
+
+fn table1_jobs(
+    material: &MaterialRef,
+    quick: bool,
+    seeds: &[u64],
+    confinements: &[f64],
+    out: &Path,
+) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for &seed in seeds {
+        let model = model_args(material, Vec::new(), quick, seed);
+        let dir = out.join("table1").join(format!("seed{seed}"));
+        let mut push = |name: String, test: TestSpec| {
+            jobs.push(Job {
+                label: format!("table1/seed{seed}/{name}"),
+                dir: dir.join(&name),
+                test,
+                model: model.clone(),
+            })
+        };
+        push("ucs".into(), TestSpec::Ucs);
+        push("brazilian".into(), TestSpec::Brazilian);
+        for &c in confinements {
+            push(
+                format!("triaxial_{c}mpa"),
+                TestSpec::Triaxial { confinement_mpa: c },
+            );
+        }
+    }
+    jobs
+}
+
+fn table1_runs(jobs: &[Job], results: &[JobResult]) -> LabRuns {
+    let mut runs = LabRuns::default();
+    for (j, r) in jobs.iter().zip(results) {
+        match j.test {
+            TestSpec::Ucs => runs.ucs.push(r.summary.clone()),
+            TestSpec::Brazilian => runs.brazilian.push(r.summary.clone()),
+            TestSpec::Triaxial { confinement_mpa } => match runs
+                .triaxial
+                .iter_mut()
+                .find(|(c, _)| *c == confinement_mpa)
+            {
+                Some((_, l)) => l.push(r.summary.clone()),
+                None => runs
+                    .triaxial
+                    .push((confinement_mpa, vec![r.summary.clone()])),
+            },
+        }
+    }
+    runs
+}
+
+/// PNG files of a run folder, sorted by name.
+fn run_figures(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".png"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// `gbdem reproduce`.
+pub fn run(args: &ReproduceArgs) -> Result<()> {
+    let started = Instant::now();
+    let scale = match args.scale {
+        ScaleArg::Quick => Scale::Quick,
+        ScaleArg::Paper => Scale::Paper,
+    };
+    if args.seeds == 0 {
+        return Err(input(
+            "--seeds: at least one seed is needed (the paper's study uses ≥ 3)",
+        ));
+    }
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let material = match &args.config {
+        Some(p) => MaterialRef::File(std::path::absolute(p).unwrap_or(p.clone())),
+        None => MaterialRef::Preset(args.preset.clone()),
+    };
+    let no_set: [&str; 0] = [];
+    let base = files::load_material(&material, &no_set).map_err(study_error)?;
+    let cfg = base.resolve().map_err(|e| study_error(e.into()))?;
+    let ratio = if scale.quick() {
+        cfg.quick_vessel.volume() / cfg.vessel.volume()
+    } else {
+        1.0
+    };
+    let confinements: Vec<f64> = cfg.loading.confinements.iter().map(|c| c * 1e-6).collect();
+    let parts = if args.only.is_empty() {
+        vec![
+            ReproducePart::Table1,
+            ReproducePart::Clay,
+            ReproducePart::Grains,
+        ]
+    } else {
+        args.only.clone()
+    };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("reproduce-{}", scale.name())));
+
+    let t1_jobs = if parts.contains(&ReproducePart::Table1) {
+        table1_jobs(&material, scale.quick(), &seeds, &confinements, &out)
+    } else {
+        Vec::new()
+    };
+    let clay = parts
+        .contains(&ReproducePart::Clay)
+        .then(|| clay_sweep(material.clone(), Vec::new(), scale, seeds.clone()));
+    let grains = parts
+        .contains(&ReproducePart::Grains)
+        .then(|| grain_sweep(material.clone(), Vec::new(), scale, seeds.clone(), ratio));
+    let clay_jobs = clay
+        .as_ref()
+        .map(|s| sweep_jobs(s, &out.join("clay")))
+        .unwrap_or_default();
+    let grain_jobs = grains
+        .as_ref()
+        .map(|s| sweep_jobs(s, &out.join("grains")))
+        .unwrap_or_default();
+    let mut jobs = t1_jobs.clone();
+    jobs.extend(clay_jobs.iter().cloned());
+    jobs.extend(grain_jobs.iter().cloned());
+    validate_jobs(&jobs)?;
+    prepare_study_dir(&out, MARKER)?;
+    files::write_json(
+        &out.join(MARKER),
+        &serde_json::json!({
+            "scale": scale.name(),
+            "seeds": seeds,
+            "material": format!("{material:?}"),
+            "volume_ratio": ratio,
+            "gbdem_version": version(),
+        }),
+    )
+    .map_err(study_error)?;
+    if !args.quiet {
+        eprintln!(
+            "reproduce ({} scale): {} lab runs on {} worker(s) → {}",
+            scale.name(),
+            jobs.len(),
+            rayon::current_num_threads().min(jobs.len().max(1)),
+            out.display()
+        );
+    }
+    let results = run_jobs(&jobs, args.quiet)?;
+    let (t1_res, rest) = results.split_at(t1_jobs.len());
+    let (clay_res, grain_res) = rest.split_at(clay_jobs.len());
+    let compute_seconds: f64 = results
+        .iter()
+        .filter_map(|r| {
+            r.summary
+                .get("wall_seconds")
+                .and_then(serde_json::Value::as_f64)
+        })
+        .sum();
+
+    let figs = out.join("figures");
+    std::fs::create_dir_all(&figs)?;
+    let table1 =
+        (!t1_jobs.is_empty()).then(|| table1_study(&table1_runs(&t1_jobs, t1_res), &confinements));
+    let clay_study = match &clay {
+        Some(spec) => {
+            let o = finish_sweep(spec, &out.join("clay"), clay_res)?;
+            let mut c = clay_study(&o.points, &o.stats, &o.table);
+            files::figures::clay_figure(&figs.join("fig7_clay_fraction.png"), &c)
+                .map_err(study_error)?;
+            c.figure = Some("figures/fig7_clay_fraction.png".into());
+            Some(c)
+        }
+        None => None,
+    };
+    let grain_study = match &grains {
+        Some(spec) => {
+            let o = finish_sweep(spec, &out.join("grains"), grain_res)?;
+            let mut g = grain_study(&o.points, &o.stats, &o.table);
+            files::figures::grain_figure(&figs.join("fig12_grain_size.png"), &g)
+                .map_err(study_error)?;
+            g.figure = Some("figures/fig12_grain_size.png".into());
+            Some(g)
+        }
+        None => None,
+    };
+    let mut figures = Vec::new();
+    if let Some(j) = t1_jobs.first() {
+        let rel = j.dir.strip_prefix(&out).unwrap_or(&j.dir).to_path_buf();
+        for f in run_figures(&j.dir) {
+            figures.push((
+                rel.join(&f).to_string_lossy().into_owned(),
+                format!("{f} of the first Table-1 UCS run ({})", rel.display()),
+            ));
+        }
+    }
+    let specimen = if scale.quick() {
+        format!(
+            "The material's quick specimen ([specimen.quick]), {:.4} of the paper's 50 × 100 mm specimen volume; sizes other than the paper's change the numbers, so the trends are the point of a quick reproduction.",
+            ratio
+        )
+    } else {
+        "The paper's 50 × 100 mm specimen.".to_string()
+    };
+    let data = ReproduceData {
+        scale: scale.name().into(),
+        scale_note: specimen,
+        seeds: seeds.clone(),
+        runs: results.len(),
+        wall_seconds: started.elapsed().as_secs_f64(),
+        workers: rayon::current_num_threads().min(jobs.len().max(1)),
+        version: version().into(),
+        table1,
+        clay: clay_study,
+        grains: grain_study,
+        figures,
+        notes: vec![
+            format!(
+                "The lab runs took {:.1} min of compute in total (the sum of each run's wall time, runs finished earlier included); this invocation took {:.1} min.",
+                compute_seconds / 60.0,
+                started.elapsed().as_secs_f64() / 60.0
+            ),
+            format!(
+                "Paper values: Table 1 (simulation and lab columns), the abstract (peak strength {}→{} MPa over h = 0.15–0.75; crack shares {} % shear and {} % inter-grain), Eqs. 1–3 as printed, and the grain-size section (UCS {}–{} MPa; inter-grain share {}→{} %).",
+                paper::CLAY_PEAK_ENDS_MPA.0,
+                paper::CLAY_PEAK_ENDS_MPA.1,
+                paper::SHEAR_SHARE_PCT,
+                paper::INTER_SHARE_PCT,
+                paper::GRAIN_UCS_RANGE_MPA.0,
+                paper::GRAIN_UCS_RANGE_MPA.1,
+                paper::GRAIN_INTER_SHARE_PCT.0,
+                paper::GRAIN_INTER_SHARE_PCT.1
+            ),
+        ],
+    };
+    let doc = reproduce_document(&data);
+    files::report::write_report(&out, "report", &doc).map_err(study_error)?;
+    if !args.quiet {
+        let at = doc.blocks.iter().position(
+            |b| matches!(b, gbdem_studies::report::Block::Heading(_, t) if t == "Verdicts"),
+        );
+        if let Some(gbdem_studies::report::Block::List(items)) =
+            at.and_then(|i| doc.blocks.get(i + 1))
+        {
+            for i in items {
+                eprintln!("- {i}");
+            }
+        }
+        eprintln!(
+            "→ {}/report.md and report.html ({:.1} min)",
+            out.display(),
+            started.elapsed().as_secs_f64() / 60.0
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,311 @@
+//! End-to-end checks of the studies commands through the `gbdem` binary, with real lab runs
+//! on small specimens.
+//!
+//! * `interrupted_sweep_skips_finished_cases`: a 4-case sweep on a 12 × 24 mm cylinder is
+//!   interrupted (SIGINT, as Ctrl-C) once its first case has finished; the re-run completes,
+//!   reads the finished cases back without running them, and the resumed case ends as an
+//!   uninterrupted run of it does.
+//! * `synthetic_calibration_recovers_known_parameters` (`#[ignore]`d, a few minutes): targets
+//!   made by a run at known parameters (stiffness factor 1.6, strength factor 0.7 on the
+//!   mudstone preset, 12 × 24 mm cylinder); `gbdem calibrate` from (1, 1) must find both
+//!   within 10 %, and a re-run must replay every evaluation from the cache with the same
+//!   result. Run it with
+//!   `cargo test --release -p gbdem-cli -- --ignored synthetic_calibration --nocapture`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use gbdem_studies::calibrate::CalSpec;
+use gbdem_studies::files::load_material;
+
+use super::{gbdem, temp_dir};
+
+const SMALL: &str = r#"["specimen.quick.diameter_mm=12", "specimen.quick.height_mm=24"]"#;
+
+fn cal_text(targets: &str) -> String {
+    format!(
+        r#"
+preset = "mudstone"
+set = {SMALL}
+quick = true
+seeds = [1]
+budget = 45
+tolerance = 1e-6
+simplex_tolerance = 1e-9
+initial_step = 0.2
+
+[[parameter]]
+name = "stiffness"
+scale = ["minerals.*.emod_gpa", "minerals.*.pb_emod_gpa", "interface.emod_gpa", "interface.pb_emod_gpa"]
+min = 0.5
+max = 3.0
+start = 1.0
+
+[[parameter]]
+name = "strength"
+scale = ["minerals.*.pb_ten_mpa", "minerals.*.pb_coh_mpa", "interface.ten_mpa", "interface.coh_mpa"]
+min = 0.5
+max = 3.0
+start = 1.0
+
+[targets]
+{targets}
+"#
+    )
+}
+
+#[test]
+#[ignore = "real lab runs, a few minutes: see the module documentation"]
+fn synthetic_calibration_recovers_known_parameters() {
+    let dir = temp_dir("synthetic-cal");
+    let known = [1.6, 0.7];
+    // the overrides of the known parameters, exactly as the calibration builds them
+    let spec = CalSpec::from_str(&cal_text("ucs_mpa = 1.0"), dir.join("probe.toml")).unwrap();
+    let base = load_material(&spec.material, &spec.set).unwrap();
+    let problem = spec.resolve(&base.to_table().unwrap()).unwrap();
+    let overrides = problem.overrides(&known);
+    let t = Instant::now();
+    let mut cmd = gbdem();
+    cmd.args(["ucs", "--quick", "--seed", "1", "--quiet", "--out"])
+        .arg(dir.join("target"));
+    for o in &overrides {
+        cmd.args(["--set", o]);
+    }
+    let status = cmd.status().unwrap();
+    assert!(status.success());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("target/summary.json")).unwrap())
+            .unwrap();
+    let ucs = summary["ucs_mpa"].as_f64().unwrap();
+    let young = summary["young_gpa"].as_f64().unwrap();
+    eprintln!(
+        "target at {known:?}: UCS {ucs} MPa, E {young} GPa ({:.0} s)",
+        t.elapsed().as_secs_f64()
+    );
+
+    let cal = dir.join("cal.toml");
+    std::fs::write(
+        &cal,
+        cal_text(&format!("ucs_mpa = {ucs:?}\nyoung_gpa = {young:?}\n")),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let t = Instant::now();
+    let run = gbdem()
+        .arg("calibrate")
+        .arg(&cal)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    eprintln!("{stderr}");
+    assert!(run.status.success(), "{stderr}");
+    let first_secs = t.elapsed().as_secs_f64();
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+            .unwrap();
+    let params = result["parameters"].as_array().unwrap();
+    let found: Vec<f64> = params
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    eprintln!(
+        "calibrated {found:?} (known {known:?}) in {} evaluations, {first_secs:.0} s; stop: {}",
+        result["evaluations"], result["stop"]
+    );
+    for (f, k) in found.iter().zip(known) {
+        assert!(
+            (f - k).abs() / k <= 0.10,
+            "found {found:?}, known {known:?}"
+        );
+    }
+    assert!(
+        std::fs::read_to_string(out.join("calibrated.toml"))
+            .unwrap()
+            .contains("pb_ten_mpa")
+    );
+    assert!(
+        std::fs::read_to_string(out.join("calibration.md"))
+            .unwrap()
+            .contains("| UCS (MPa) |")
+    );
+
+    // a re-run replays every evaluation from the cache and ends the same
+    let again = gbdem()
+        .arg("calibrate")
+        .arg(&cal)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    let stderr = String::from_utf8_lossy(&again.stderr);
+    let lines: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("evaluation "))
+        .collect();
+    assert!(
+        !lines.is_empty() && lines.iter().all(|l| l.contains("[cached]")),
+        "{stderr}"
+    );
+    let result2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+            .unwrap();
+    assert_eq!(result2["parameters"], result["parameters"]);
+    assert_eq!(result2["objective"], result["objective"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn mtime(p: &Path) -> std::time::SystemTime {
+    std::fs::metadata(p).unwrap().modified().unwrap()
+}
+
+#[test]
+fn interrupted_sweep_skips_finished_cases() {
+    let dir = temp_dir("interrupted-sweep");
+    let spec = dir.join("sweep.toml");
+    std::fs::write(
+        &spec,
+        format!("name = \"intr\"\nquick = true\nset = {SMALL}\nseeds = [1, 2]\n[[parameter]]\nkey = \"minerals.clay.fraction\"\nvalues = [0.3, 0.6]\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let case = |h: &str, s: u64| out.join(format!("cases/minerals.clay.fraction={h}/seed{s}"));
+    let all = [
+        case("0.3", 1),
+        case("0.3", 2),
+        case("0.6", 1),
+        case("0.6", 2),
+    ];
+    let mut child = gbdem()
+        .args(["--threads", "1", "sweep"])
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while !all[0].join("lab_summary.json").exists() {
+        assert!(
+            t.elapsed() < Duration::from_secs(600),
+            "the first case never finished"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before it was interrupted"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // let the next case get going (past its specimen genesis), then Ctrl-C
+    while !all[1].join("run.json").exists() {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let done = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&done.stderr);
+    eprintln!("interrupted run:\n{stderr}");
+    assert!(!done.status.success(), "the interrupted sweep must fail");
+    let finished: Vec<&PathBuf> = all
+        .iter()
+        .filter(|d| d.join("lab_summary.json").exists())
+        .collect();
+    assert!(
+        finished.len() < all.len(),
+        "every case finished before the interrupt"
+    );
+    let stamps: Vec<_> = finished
+        .iter()
+        .map(|d| mtime(&d.join("lab_summary.json")))
+        .collect();
+    let interrupted = all
+        .iter()
+        .find(|d| !d.join("lab_summary.json").exists() && d.join("checkpoint.gbdem").exists())
+        .cloned();
+
+    let rerun = gbdem()
+        .args(["--threads", "1", "sweep"])
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&rerun.stderr);
+    eprintln!("re-run:\n{stderr}");
+    assert!(rerun.status.success(), "{stderr}");
+    for (d, stamp) in finished.iter().zip(&stamps) {
+        let id = d
+            .strip_prefix(out.join("cases"))
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        assert!(
+            stderr
+                .lines()
+                .any(|l| l.contains(&id) && l.contains("(finished earlier)")),
+            "{id} not reported as finished earlier:\n{stderr}"
+        );
+        assert_eq!(
+            mtime(&d.join("lab_summary.json")),
+            *stamp,
+            "{id} was run again"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+
+    // a case interrupted mid-run and resumed ends as an uninterrupted run of it does
+    if let Some(d) = interrupted {
+        let seed = if d.ends_with("seed1") { "1" } else { "2" };
+        let h = if d.to_string_lossy().contains("=0.3/") {
+            "0.3"
+        } else {
+            "0.6"
+        };
+        let fresh = dir.join("fresh");
+        let status = gbdem()
+            .args([
+                "--threads",
+                "1",
+                "ucs",
+                "--quick",
+                "--seed",
+                seed,
+                "--quiet",
+                "--set",
+                "specimen.quick.diameter_mm=12",
+                "--set",
+                "specimen.quick.height_mm=24",
+                "--set",
+            ])
+            .arg(format!("minerals.clay.fraction={h}"))
+            .arg("--out")
+            .arg(&fresh)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let read = |p: PathBuf| -> serde_json::Value {
+            serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+        };
+        let a = read(d.join("summary.json"));
+        let b = read(fresh.join("summary.json"));
+        assert_eq!(
+            a["ucs_mpa"],
+            b["ucs_mpa"],
+            "resumed {} differs from a fresh run",
+            d.display()
+        );
+        assert_eq!(a["cracks"], b["cracks"]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

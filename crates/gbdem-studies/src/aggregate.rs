@@ -1,0 +1,127 @@
+//! Per-point statistics over seeds: mean and sample standard deviation of every column.
+//!
+//! Only finite values count (a NaN is a property the run could not determine); `n` says how
+//! many did. The standard deviation is the sample one (divisor n − 1), 0 for a single value,
+//! NaN for none. Sums run in case order, so results do not depend on how the cases were
+//! scheduled.
+
+use crate::flatten::Table;
+
+/// Mean and spread of one column at one point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stats {
+    /// Mean of the finite values (NaN if there are none).
+    pub mean: f64,
+    /// Sample standard deviation (n − 1 divisor); 0 for one value, NaN for none.
+    pub std: f64,
+    /// Number of finite values.
+    pub n: usize,
+}
+
+impl Stats {
+    /// Whether the mean is a number.
+    pub fn is_finite(&self) -> bool {
+        self.mean.is_finite()
+    }
+}
+
+/// Mean and sample standard deviation of the finite values of `values`.
+pub fn mean_std(values: &[f64]) -> Stats {
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let n = finite.len();
+    if n == 0 {
+        return Stats {
+            mean: f64::NAN,
+            std: f64::NAN,
+            n,
+        };
+    }
+    let mean = finite.iter().sum::<f64>() / n as f64;
+    let std = if n == 1 {
+        0.0
+    } else {
+        (finite.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+    };
+    Stats { mean, std, n }
+}
+
+/// The statistics of one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointStats {
+    /// Index of the point.
+    pub point: usize,
+    /// Number of cases (seeds) at the point.
+    pub cases: usize,
+    /// One entry per column of the table.
+    pub stats: Vec<Stats>,
+}
+
+impl PointStats {
+    /// The statistics of a named column of `table`.
+    pub fn get(&self, table: &Table, column: &str) -> Option<Stats> {
+        table.column(column).map(|i| self.stats[i])
+    }
+}
+
+/// Per-point statistics of `table`, whose row `r` belongs to point `case_points[r]`; points
+/// `0..n_points`, in order.
+pub fn aggregate(table: &Table, case_points: &[usize], n_points: usize) -> Vec<PointStats> {
+    (0..n_points)
+        .map(|p| {
+            let rows: Vec<&Vec<f64>> = table
+                .rows
+                .iter()
+                .zip(case_points)
+                .filter(|(_, q)| **q == p)
+                .map(|(r, _)| r)
+                .collect();
+            let stats = (0..table.columns.len())
+                .map(|c| mean_std(&rows.iter().map(|r| r[c]).collect::<Vec<_>>()))
+                .collect();
+            PointStats {
+                point: p,
+                cases: rows.len(),
+                stats,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mean_and_sample_std() {
+        let s = mean_std(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(s.mean, 2.5);
+        assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(s.n, 4);
+        let one = mean_std(&[7.0, f64::NAN]);
+        assert_eq!((one.mean, one.std, one.n), (7.0, 0.0, 1));
+        let none = mean_std(&[f64::NAN]);
+        assert!(none.mean.is_nan() && none.std.is_nan() && none.n == 0);
+    }
+
+    #[test]
+    fn aggregation_groups_rows_by_point() {
+        let table = Table {
+            columns: vec!["a".into(), "b".into()],
+            rows: vec![
+                vec![1.0, 10.0],
+                vec![3.0, f64::NAN],
+                vec![5.0, 20.0],
+                vec![7.0, 40.0],
+            ],
+        };
+        let p = aggregate(&table, &[0, 0, 1, 1], 2);
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[0].cases, 2);
+        assert_eq!(p[0].stats[0].mean, 2.0);
+        assert_eq!(p[0].stats[0].std, 2.0f64.sqrt());
+        assert_eq!(p[0].stats[1].mean, 10.0);
+        assert_eq!(p[0].stats[1].n, 1);
+        assert_eq!(p[1].stats[1].mean, 30.0);
+        assert_eq!(p[1].get(&table, "b").unwrap().std, 200.0f64.sqrt());
+    }
+}

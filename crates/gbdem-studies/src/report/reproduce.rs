@@ -1,0 +1,772 @@
+//! The reproduction report (`gbdem reproduce`): gbdem's numbers beside the paper's for
+//! Table 1, the crack shares after failure, the clay-fraction trend with its fits against
+//! Eqs. 1–3, and the grain-size trend of the inter-grain cracks. The paper's numbers appear
+//! only in columns headed "paper"; every disagreement is stated in words.
+
+use gbdem_analysis::fit::{PolynomialFit, polynomial_eval};
+
+use super::doc::{Block, Document};
+use super::{Direction, agrees, diff_pct, fixed, pct, pm, trend};
+use crate::aggregate::Stats;
+use crate::fits::equation;
+use crate::paper;
+use crate::properties::{Measured, Property};
+
+/// Per-point means and standard deviations of one quantity.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Series {
+    /// Mean at each point.
+    pub mean: Vec<f64>,
+    /// Sample standard deviation over seeds at each point.
+    pub std: Vec<f64>,
+}
+
+/// The Table-1 runs at the paper's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table1Study {
+    /// The six properties (seed means; c and φ from the Mohr–Coulomb line).
+    pub measured: Measured,
+    /// The triaxial confinements (MPa).
+    pub confinements_mpa: Vec<f64>,
+    /// Shear share of the cracks after failure (fraction 0–1) over the UCS seeds.
+    pub shear_share: Stats,
+    /// Inter-grain share of the cracks after failure (fraction 0–1) over the UCS seeds.
+    pub inter_share: Stats,
+    /// Particles of the UCS specimens (mean over seeds).
+    pub particles: Stats,
+}
+
+/// The clay-fraction sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClayStudy {
+    /// Clay fractions h.
+    pub h: Vec<f64>,
+    /// Peak strength (MPa).
+    pub peak: Series,
+    /// Damage stress σcd (MPa).
+    pub damage: Series,
+    /// Crack-initiation stress σci (MPa).
+    pub initiation: Series,
+    /// Quadratic fits of the three against h.
+    pub fits: [Result<PolynomialFit, String>; 3],
+    /// Which σcd and σci methods the columns hold (for the notes).
+    pub methods: String,
+    /// The figure (file relative to the report).
+    pub figure: Option<String>,
+}
+
+/// The grain-count (crystal-size) sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GrainStudy {
+    /// The paper's grain counts (full-size specimen).
+    pub paper_counts: Vec<f64>,
+    /// The counts gbdem ran (scaled by the specimen-volume ratio at quick scale).
+    pub counts: Vec<f64>,
+    /// Inter-grain share of cracks (fraction 0–1).
+    pub inter_share: Series,
+    /// UCS (MPa).
+    pub ucs: Series,
+    /// The figure (file relative to the report).
+    pub figure: Option<String>,
+}
+
+/// Everything the reproduction report shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReproduceData {
+    /// "quick" or "paper".
+    pub scale: String,
+    /// A sentence on the specimen and any scaling.
+    pub scale_note: String,
+    /// Seeds per point.
+    pub seeds: Vec<u64>,
+    /// Lab runs made for the report.
+    pub runs: usize,
+    /// Wall time of the whole reproduction (s), including runs finished earlier.
+    pub wall_seconds: f64,
+    /// Parallel workers.
+    pub workers: usize,
+    /// gbdem version.
+    pub version: String,
+    /// Table 1.
+    pub table1: Option<Table1Study>,
+    /// The clay sweep.
+    pub clay: Option<ClayStudy>,
+    /// The grain sweep.
+    pub grains: Option<GrainStudy>,
+    /// Further figures (file, caption), e.g. the run figures of the first UCS run.
+    pub figures: Vec<(String, String)>,
+    /// Further notes.
+    pub notes: Vec<String>,
+}
+
+fn table(header: &[&str], rows: Vec<Vec<String>>) -> Block {
+    Block::Table {
+        header: header.iter().map(|h| h.to_string()).collect(),
+        rows,
+    }
+}
+
+fn agree_word(g: f64, p: f64) -> &'static str {
+    if !g.is_finite() {
+        "not measured"
+    } else if agrees(g, p) {
+        "agrees"
+    } else {
+        "disagrees"
+    }
+}
+
+/// The ends of a series in the order of `x` ascending: (first, last).
+fn ends(x: &[f64], s: &Series) -> (f64, f64) {
+    let t = trend(x, &s.mean, &s.std, Direction::Rises);
+    (t.first, t.last)
+}
+
+/// Build the report document.
+pub fn reproduce_document(d: &ReproduceData) -> Document {
+    let mut b = Vec::new();
+    let seeds: Vec<String> = d.seeds.iter().map(u64::to_string).collect();
+    b.push(Block::Para(format!(
+        "Scale: {}. {} Seeds per point: {} ({} seeds). {} lab runs; wall time {:.1} min with {} parallel worker(s), 1 thread each; gbdem {}.",
+        d.scale,
+        d.scale_note,
+        seeds.join(", "),
+        d.seeds.len(),
+        d.runs,
+        d.wall_seconds / 60.0,
+        d.workers,
+        d.version
+    )));
+    b.push(Block::Para(
+        "gbdem's numbers are means ± sample standard deviations over the seeds. The paper's numbers (Wang et al. 2025, Scientific Reports) appear only in the columns headed \"paper\". A gbdem value agrees with the paper's when it is within 15 % of it (the paper's own calibration criterion); otherwise the report says it disagrees.".into(),
+    ));
+
+    // verdicts first
+    let mut verdicts = Vec::new();
+    if let Some(c) = &d.clay {
+        let t = trend(&c.h, &c.peak.mean, &c.peak.std, Direction::Falls);
+        let (p0, p1) = paper::CLAY_PEAK_ENDS_MPA;
+        verdicts.push(format!(
+            "UCS against clay fraction ({}–{}): gbdem {} from {} to {} MPa ({}), which {} (paper: falls from {p0} to {p1} MPa, {}).",
+            fixed(c.h.first().copied().unwrap_or(f64::NAN), 2),
+            fixed(c.h.last().copied().unwrap_or(f64::NAN), 2),
+            t.observed_words(),
+            fixed(t.first, 2),
+            fixed(t.last, 2),
+            pct(diff_pct(t.last, t.first)),
+            t.phrase(),
+            pct(diff_pct(p1, p0))
+        ));
+    }
+    if let Some(g) = &d.grains {
+        let pct_series = Series {
+            mean: g.inter_share.mean.iter().map(|v| v * 100.0).collect(),
+            std: g.inter_share.std.iter().map(|v| v * 100.0).collect(),
+        };
+        let t = trend(
+            &g.paper_counts,
+            &pct_series.mean,
+            &pct_series.std,
+            Direction::Rises,
+        );
+        verdicts.push(format!(
+            "Inter-grain share of cracks as the grains get smaller (grain count {} → {}): gbdem {} from {} % to {} %, which {} (paper: rises from {} % to {} %).",
+            fixed(g.paper_counts.iter().copied().fold(f64::INFINITY, f64::min), 0),
+            fixed(g.paper_counts.iter().copied().fold(f64::NEG_INFINITY, f64::max), 0),
+            t.observed_words(),
+            fixed(t.first, 1),
+            fixed(t.last, 1),
+            t.phrase(),
+            paper::GRAIN_INTER_SHARE_PCT.0,
+            paper::GRAIN_INTER_SHARE_PCT.1
+        ));
+    }
+    if let Some(t1) = &d.table1 {
+        let mut dis = Vec::new();
+        let mut ok = Vec::new();
+        for p in Property::ALL {
+            let g = t1.measured.get(p);
+            let ps = paper::table1_simulation(p);
+            let item = format!(
+                "{} {} vs {} ({})",
+                short(p),
+                fixed(g, p.decimals()),
+                ps,
+                pct(diff_pct(g, ps))
+            );
+            if agrees(g, ps) {
+                ok.push(item);
+            } else {
+                dis.push(item);
+            }
+        }
+        if dis.is_empty() {
+            verdicts.push(
+                "Table 1: every gbdem property agrees with the paper's simulation (within 15 %)."
+                    .into(),
+            );
+        } else {
+            verdicts.push(format!(
+                "Table 1: gbdem disagrees with the paper's simulation on {}{}.",
+                dis.join("; "),
+                if ok.is_empty() {
+                    String::new()
+                } else {
+                    format!("; it agrees on {}", ok.join("; "))
+                }
+            ));
+        }
+        for (name, s, p) in [
+            ("shear", t1.shear_share, paper::SHEAR_SHARE_PCT),
+            ("inter-grain", t1.inter_share, paper::INTER_SHARE_PCT),
+        ] {
+            let g = s.mean * 100.0;
+            verdicts.push(format!(
+                "Share of {name} cracks after failure: gbdem {} %, paper {p} % — gbdem {} ({}).",
+                fixed(g, 1),
+                agree_word(g, p),
+                pct(diff_pct(g, p))
+            ));
+        }
+    }
+    if !verdicts.is_empty() {
+        b.push(Block::Heading(2, "Verdicts".into()));
+        b.push(Block::List(verdicts));
+    }
+
+    if let Some(t1) = &d.table1 {
+        b.push(Block::Heading(
+            2,
+            "Table 1: properties at the paper's parameters".into(),
+        ));
+        let mut rows = Vec::new();
+        for p in Property::ALL {
+            let m = t1.measured.measure(p);
+            let g = m.map_or(f64::NAN, |m| m.value);
+            let sd = m.map_or(f64::NAN, |m| m.std);
+            let ps = paper::table1_simulation(p);
+            let lab = paper::table1_lab(p);
+            rows.push(vec![
+                p.label().to_string(),
+                pm(g, sd, p.decimals()),
+                format!("{ps}"),
+                format!("{lab}"),
+                pct(diff_pct(g, ps)),
+                pct(diff_pct(g, lab)),
+                (if agrees(g, lab) { "yes" } else { "no" }).to_string(),
+            ]);
+        }
+        b.push(table(
+            &[
+                "property",
+                "gbdem",
+                "paper: simulation",
+                "paper: lab",
+                "gbdem vs paper simulation",
+                "gbdem vs lab",
+                "gbdem within 15 % of lab",
+            ],
+            rows,
+        ));
+        let conf: Vec<String> = t1.confinements_mpa.iter().map(|c| format!("{c}")).collect();
+        let r2 = match &t1.measured.mohr_coulomb {
+            Some(Ok(r2)) => format!("R² = {r2:.4}"),
+            Some(Err(e)) => format!("the fit failed: {e}"),
+            None => "no triaxial runs".into(),
+        };
+        b.push(Block::Para(format!(
+            "UCS, E (tangent at 50 % of the peak) and ν from the UCS runs, tensile strength from the Brazilian runs; c and φ from the least-squares line of peak σ1 against σ3 through the seed-averaged triaxial peaks at σ3 = {} MPa ({r2}). Specimens of {} particles on average.",
+            conf.join(", "),
+            fixed(t1.particles.mean, 0)
+        )));
+        b.push(Block::Heading(2, "Crack shares after failure".into()));
+        let share = |s: Stats| pm(s.mean * 100.0, s.std * 100.0, 1);
+        b.push(table(
+            &[
+                "share of all cracks",
+                "gbdem (%)",
+                "paper (%)",
+                "gbdem vs paper",
+            ],
+            vec![
+                vec![
+                    "shear".into(),
+                    share(t1.shear_share),
+                    format!("{}", paper::SHEAR_SHARE_PCT),
+                    format!(
+                        "{} ({})",
+                        agree_word(t1.shear_share.mean * 100.0, paper::SHEAR_SHARE_PCT),
+                        pct(diff_pct(
+                            t1.shear_share.mean * 100.0,
+                            paper::SHEAR_SHARE_PCT
+                        ))
+                    ),
+                ],
+                vec![
+                    "inter-grain".into(),
+                    share(t1.inter_share),
+                    format!("{}", paper::INTER_SHARE_PCT),
+                    format!(
+                        "{} ({})",
+                        agree_word(t1.inter_share.mean * 100.0, paper::INTER_SHARE_PCT),
+                        pct(diff_pct(
+                            t1.inter_share.mean * 100.0,
+                            paper::INTER_SHARE_PCT
+                        ))
+                    ),
+                ],
+            ],
+        ));
+        b.push(Block::Para(
+            "Shares of the cracks at the end of the UCS runs (the stress fallen to the post-peak fraction of the peak), over all crack classes.".into(),
+        ));
+    }
+
+    if let Some(c) = &d.clay {
+        clay_section(c, &mut b);
+    }
+    if let Some(g) = &d.grains {
+        grain_section(g, &mut b);
+    }
+    if !d.figures.is_empty() {
+        b.push(Block::Heading(2, "Run figures".into()));
+        for (file, caption) in &d.figures {
+            b.push(Block::Figure {
+                file: file.clone(),
+                caption: caption.clone(),
+            });
+        }
+    }
+    let mut notes = vec![
+        "Trend rule: the direction is the sign of the least-squares slope of the per-point means, confirmed by the end points; when slope and end points disagree the trend has no clear direction and does not match. A change smaller than the combined scatter over seeds of the two end points is flagged.".to_string(),
+        "Fits are least-squares polynomials through the per-point means (R² of the means, as for the paper's Eqs. 1–3).".to_string(),
+    ];
+    notes.extend(d.notes.iter().cloned());
+    b.push(Block::Heading(2, "Notes".into()));
+    b.push(Block::List(notes));
+    Document {
+        title: "gbdem reproduction of Wang et al. (2025): PFC-GBM mudstone".into(),
+        blocks: b,
+    }
+}
+
+fn short(p: Property) -> &'static str {
+    match p {
+        Property::Ucs => "UCS (MPa)",
+        Property::TensileStrength => "tensile strength (MPa)",
+        Property::Young => "E (GPa)",
+        Property::Poisson => "ν",
+        Property::Cohesion => "c (MPa)",
+        Property::FrictionAngle => "φ (°)",
+    }
+}
+
+fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
+    b.push(Block::Heading(
+        2,
+        "Clay fraction (the paper's Fig. 7 and Eqs. 1–3)".into(),
+    ));
+    let eqs = [paper::EQ1_PEAK, paper::EQ2_DAMAGE, paper::EQ3_INITIATION];
+    let mut rows = Vec::new();
+    for (i, &h) in c.h.iter().enumerate() {
+        let cell = |s: &Series| pm(s.mean[i], s.std[i], 2);
+        rows.push(vec![
+            format!("{h}"),
+            cell(&c.peak),
+            fixed(polynomial_eval(&eqs[0], h), 2),
+            cell(&c.damage),
+            fixed(polynomial_eval(&eqs[1], h), 2),
+            cell(&c.initiation),
+            fixed(polynomial_eval(&eqs[2], h), 2),
+        ]);
+    }
+    b.push(table(
+        &[
+            "clay fraction h",
+            "gbdem peak (MPa)",
+            "paper Eq. 1 (MPa)",
+            "gbdem σcd (MPa)",
+            "paper Eq. 2 (MPa)",
+            "gbdem σci (MPa)",
+            "paper Eq. 3 (MPa)",
+        ],
+        rows,
+    ));
+    b.push(Block::Para(format!(
+        "The paper's columns are its Eqs. 1–3 as printed, evaluated at each h; the paper states the peak strength itself as {} MPa at h = 0.15 and {} MPa at h = 0.75.",
+        paper::CLAY_PEAK_ENDS_MPA.0,
+        paper::CLAY_PEAK_ENDS_MPA.1
+    )));
+    let names = [
+        "peak strength",
+        "damage stress σcd",
+        "initiation stress σci",
+    ];
+    let mut rows = Vec::new();
+    for k in 0..3 {
+        let (g, r2) = match &c.fits[k] {
+            Ok(f) => (
+                equation(&f.coefficients, "h"),
+                format!(
+                    "{:.4} ({} 0.98)",
+                    f.r_squared,
+                    if f.r_squared > paper::EQ_R_SQUARED_ABOVE {
+                        ">"
+                    } else {
+                        "≤"
+                    }
+                ),
+            ),
+            Err(e) => (format!("no fit: {e}"), "–".into()),
+        };
+        rows.push(vec![
+            names[k].to_string(),
+            g,
+            r2,
+            equation(&eqs[k], "h"),
+            "> 0.98".into(),
+        ]);
+    }
+    b.push(table(
+        &[
+            "quantity",
+            "gbdem quadratic (MPa)",
+            "gbdem R²",
+            "paper equation (MPa)",
+            "paper R²",
+        ],
+        rows,
+    ));
+    let mut items = Vec::new();
+    for (k, (s, expected)) in [(&c.peak, Direction::Falls), (&c.damage, Direction::Falls)]
+        .into_iter()
+        .enumerate()
+    {
+        let t = trend(&c.h, &s.mean, &s.std, expected);
+        items.push(format!(
+            "{} against h: gbdem {} ({} → {} MPa), which {} (paper: {}).",
+            names[k],
+            t.observed_words(),
+            fixed(t.first, 2),
+            fixed(t.last, 2),
+            t.phrase(),
+            expected.word()
+        ));
+    }
+    // σci: the paper has a minimum inside the range (first falls, then rises)
+    let shape = match &c.fits[2] {
+        Ok(f) if f.coefficients.len() == 3 => {
+            let (lo, hi) = (
+                c.h.iter().copied().fold(f64::INFINITY, f64::min),
+                c.h.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            );
+            let a2 = f.coefficients[2];
+            let vertex = -f.coefficients[1] / (2.0 * a2);
+            if a2 > 0.0 && vertex > lo && vertex < hi {
+                format!(
+                    "gbdem's quadratic has its minimum at h = {vertex:.2}, inside the range, which matches the paper's shape"
+                )
+            } else if a2 > 0.0 {
+                format!(
+                    "gbdem's quadratic has its minimum at h = {vertex:.2}, outside the range, which does not match the paper's shape"
+                )
+            } else {
+                "gbdem's quadratic has no minimum (it bends down), which does not match the paper's shape".into()
+            }
+        }
+        _ => "gbdem has no quadratic fit of σci, so the shape cannot be compared".into(),
+    };
+    items.push(format!(
+        "initiation stress σci against h: the paper's σci first falls and then rises (Eq. 3 has its minimum at h = {:.2}); {shape}.",
+        -paper::EQ3_INITIATION[1] / (2.0 * paper::EQ3_INITIATION[2])
+    ));
+    let (p0, p1) = ends(&c.h, &c.peak);
+    let (q0, q1) = paper::CLAY_PEAK_ENDS_MPA;
+    items.push(format!(
+        "Level: gbdem's peak strength at the lowest and highest clay fraction is {} and {} MPa against the paper's {q0} and {q1} MPa: gbdem {} at the low end ({}) and {} at the high end ({}).",
+        fixed(p0, 2),
+        fixed(p1, 2),
+        agree_word(p0, q0),
+        pct(diff_pct(p0, q0)),
+        agree_word(p1, q1),
+        pct(diff_pct(p1, q1))
+    ));
+    let fitted: Vec<&str> = c
+        .fits
+        .iter()
+        .zip(names)
+        .filter(|(f, _)| {
+            f.as_ref()
+                .is_ok_and(|f| f.r_squared > paper::EQ_R_SQUARED_ABOVE)
+        })
+        .map(|(_, n)| n)
+        .collect();
+    items.push(if fitted.len() == 3 {
+        "Fit quality: all three gbdem quadratics have R² > 0.98, as the paper's.".to_string()
+    } else {
+        format!(
+            "Fit quality: the paper's quadratics all have R² > 0.98; gbdem's reach that for {} of 3{}.",
+            fitted.len(),
+            if fitted.is_empty() { String::new() } else { format!(" ({})", fitted.join(", ")) }
+        )
+    });
+    b.push(Block::List(items));
+    b.push(Block::Para(format!(
+        "Changing minerals.clay.fraction rescales the other minerals by one factor so the fractions sum to 1, as the paper does. {}",
+        c.methods
+    )));
+    if let Some(f) = &c.figure {
+        b.push(Block::Figure {
+            file: f.clone(),
+            caption: "Peak strength, damage stress σcd and initiation stress σci against clay fraction: gbdem means ± std over seeds with quadratic fits (solid), the paper's Eqs. 1–3 (dashed). Analogue of the paper's Fig. 7.".into(),
+        });
+    }
+}
+
+fn grain_section(g: &GrainStudy, b: &mut Vec<Block>) {
+    b.push(Block::Heading(
+        2,
+        "Grain size (the paper's Figs. 10–12)".into(),
+    ));
+    let (lo_count, hi_count) = (
+        g.paper_counts.iter().copied().fold(f64::INFINITY, f64::min),
+        g.paper_counts
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
+    );
+    let mut rows = Vec::new();
+    for i in 0..g.paper_counts.len() {
+        let pc = g.paper_counts[i];
+        let paper_share = if pc == lo_count {
+            format!("{}", paper::GRAIN_INTER_SHARE_PCT.0)
+        } else if pc == hi_count {
+            format!("{}", paper::GRAIN_INTER_SHARE_PCT.1)
+        } else {
+            "–".into()
+        };
+        rows.push(vec![
+            fixed(pc, 0),
+            fixed(g.counts[i], 0),
+            pm(
+                g.inter_share.mean[i] * 100.0,
+                g.inter_share.std[i] * 100.0,
+                1,
+            ),
+            paper_share,
+            pm(g.ucs.mean[i], g.ucs.std[i], 2),
+        ]);
+    }
+    b.push(table(
+        &[
+            "paper grain count",
+            "gbdem grain count",
+            "gbdem inter-grain share (%)",
+            "paper inter-grain share (%)",
+            "gbdem UCS (MPa)",
+        ],
+        rows,
+    ));
+    let pct_mean: Vec<f64> = g.inter_share.mean.iter().map(|v| v * 100.0).collect();
+    let pct_std: Vec<f64> = g.inter_share.std.iter().map(|v| v * 100.0).collect();
+    let t = trend(&g.paper_counts, &pct_mean, &pct_std, Direction::Rises);
+    let finite: Vec<f64> = g
+        .ucs
+        .mean
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let (umin, umax) = (
+        finite.iter().copied().fold(f64::INFINITY, f64::min),
+        finite.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let umean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+    let spread = (umax - umin) / umean * 100.0;
+    let (pmin, pmax) = paper::GRAIN_UCS_RANGE_MPA;
+    let paper_spread = (pmax - pmin) / ((pmax + pmin) / 2.0) * 100.0;
+    b.push(Block::List(vec![
+        format!(
+            "Inter-grain share as the grains get smaller (more grains): gbdem {} ({} % at {} grains → {} % at {} grains), which {} (paper: rises from {} % at {} to {} % at {} grains; the paper gives only these two ends).",
+            t.observed_words(),
+            fixed(t.first, 1),
+            fixed(lo_count, 0),
+            fixed(t.last, 1),
+            fixed(hi_count, 0),
+            t.phrase(),
+            paper::GRAIN_INTER_SHARE_PCT.0,
+            fixed(lo_count, 0),
+            paper::GRAIN_INTER_SHARE_PCT.1,
+            fixed(hi_count, 0)
+        ),
+        format!(
+            "UCS over the sweep: gbdem {}–{} MPa (spread {} of the mean); paper {pmin}–{pmax} MPa (spread {:.1} %). gbdem's UCS {} insensitive to the grain size as the paper's is (spread within 15 %: {}).",
+            fixed(umin, 2),
+            fixed(umax, 2),
+            if spread.is_finite() { format!("{spread:.1} %") } else { "–".into() },
+            paper_spread,
+            if spread.is_finite() && spread <= 15.0 { "is" } else { "is not" },
+            if spread.is_finite() && spread <= 15.0 { "yes" } else { "no" }
+        ),
+    ]));
+    if g.counts != g.paper_counts {
+        let pairs: Vec<String> = g
+            .paper_counts
+            .iter()
+            .zip(&g.counts)
+            .map(|(p, c)| format!("{p:.0} → {c:.0}"))
+            .collect();
+        b.push(Block::Para(format!(
+            "The grain counts were scaled by the ratio of the specimen volumes (smaller specimen than the paper's 50 × 100 mm), so the particles per grain, and so the grain size, are the paper's: {}. Grains are sized by count (grains.sizing = \"count\").",
+            pairs.join(", ")
+        )));
+    }
+    if let Some(f) = &g.figure {
+        b.push(Block::Figure {
+            file: f.clone(),
+            caption: "Inter-grain share of cracks after failure against the (paper-equivalent) grain count: gbdem means ± std over seeds with a quadratic fit; the paper's two end values as points. Analogue of the paper's Fig. 12a.".into(),
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::properties::Measure;
+
+    fn series(mean: &[f64], std: f64) -> Series {
+        Series {
+            mean: mean.to_vec(),
+            std: vec![std; mean.len()],
+        }
+    }
+
+    fn data(ucs: &[f64], share: &[f64]) -> ReproduceData {
+        let h = paper::CLAY_FRACTIONS.to_vec();
+        let fit =
+            |s: &[f64]| gbdem_analysis::fit::polynomial_fit(&h, s, 2).map_err(|e| e.to_string());
+        let ci = [1.4, 1.0, 0.9, 0.95, 1.1];
+        let counts: Vec<f64> = paper::GRAIN_COUNTS.iter().map(|&c| c as f64).collect();
+        let m = |value| Measure {
+            value,
+            std: 0.1,
+            n: 3,
+        };
+        ReproduceData {
+            scale: "quick".into(),
+            scale_note: "Small specimen.".into(),
+            seeds: vec![1, 2, 3],
+            runs: 48,
+            wall_seconds: 600.0,
+            workers: 2,
+            version: "0.1.0".into(),
+            table1: Some(Table1Study {
+                measured: Measured {
+                    values: vec![
+                        (Property::Ucs, m(9.95)),
+                        (Property::TensileStrength, m(0.2)),
+                        (Property::Young, m(2.7)),
+                        (Property::Poisson, m(0.28)),
+                        (Property::Cohesion, m(1.4)),
+                        (Property::FrictionAngle, m(23.5)),
+                    ],
+                    mohr_coulomb: Some(Ok(0.99)),
+                },
+                confinements_mpa: vec![1.0, 2.0, 4.0],
+                shear_share: Stats {
+                    mean: 0.62,
+                    std: 0.01,
+                    n: 3,
+                },
+                inter_share: Stats {
+                    mean: 0.85,
+                    std: 0.01,
+                    n: 3,
+                },
+                particles: Stats {
+                    mean: 4500.0,
+                    std: 10.0,
+                    n: 3,
+                },
+            }),
+            clay: Some(ClayStudy {
+                fits: [fit(ucs), fit(ucs), fit(&ci)],
+                h,
+                peak: series(ucs, 0.05),
+                damage: series(ucs, 0.05),
+                initiation: series(&ci, 0.05),
+                methods: String::new(),
+                figure: Some("fig7.png".into()),
+            }),
+            grains: Some(GrainStudy {
+                paper_counts: counts.clone(),
+                counts,
+                inter_share: series(share, 0.01),
+                ucs: series(&[10.0, 10.1, 9.9, 10.0, 10.05, 9.95], 0.1),
+                figure: None,
+            }),
+            figures: vec![],
+            notes: vec![],
+        }
+    }
+
+    #[test]
+    fn report_states_matches_and_disagreements() {
+        // UCS falls with h; inter share rises with grain count (smaller grains): both match
+        let d = data(
+            &[11.9, 11.0, 10.2, 9.6, 9.1],
+            &[0.52, 0.5, 0.45, 0.4, 0.33, 0.26],
+        );
+        let md = super::super::to_markdown(&reproduce_document(&d));
+        // the share list is in the order of the paper's counts 25000 … 500: it falls as the
+        // count falls, so it rises as grains get smaller
+        assert!(md.contains("UCS against clay fraction (0.15–0.75): gbdem falls from 11.90 to 9.10 MPa (-23.5 %), which matches the paper's direction (paper: falls from 11.95 to 9.13 MPa, -23.6 %)"), "{md}");
+        assert!(
+            md.contains("gbdem agrees at the low end (-0.4 %) and agrees at the high end (-0.3 %)"),
+            "{md}"
+        );
+        assert!(md.contains("Inter-grain share of cracks as the grains get smaller (grain count 500 → 25000): gbdem rises from 26.0 % to 52.0 %, which matches the paper's direction"), "{md}");
+        assert!(
+            md.contains(
+                "gbdem disagrees with the paper's simulation on tensile strength (MPa) 0.20 vs 0.34"
+            ),
+            "{md}"
+        );
+        assert!(md.contains("it agrees on UCS (MPa) 9.95 vs 9.91"), "{md}");
+        assert!(
+            md.contains(
+                "Share of shear cracks after failure: gbdem 62.0 %, paper 61.3 % — gbdem agrees"
+            ),
+            "{md}"
+        );
+        assert!(md.contains("Share of inter-grain cracks after failure: gbdem 85.0 %, paper 52.7 % — gbdem disagrees"), "{md}");
+        assert!(
+            md.contains("inside the range, which matches the paper's shape"),
+            "{md}"
+        );
+        assert!(md.contains("| 0.15 | 11.90 ± 0.05 | 11.76 |"), "{md}");
+        assert!(md.contains("13.02 − 9.16 h + 5.17 h²"), "{md}");
+        assert!(md.contains("![Peak strength"), "{md}");
+
+        // the opposite trends: both do not match
+        let d = data(
+            &[9.1, 9.6, 10.2, 11.0, 11.9],
+            &[0.26, 0.33, 0.4, 0.45, 0.5, 0.52],
+        );
+        let md = super::super::to_markdown(&reproduce_document(&d));
+        assert!(
+            md.contains(
+                "gbdem rises from 9.10 to 11.90 MPa (+30.8 %), which does not match the paper's direction"
+            ),
+            "{md}"
+        );
+        assert!(
+            md.contains(
+                "gbdem falls from 52.0 % to 26.0 %, which does not match the paper's direction"
+            ),
+            "{md}"
+        );
+        let html = super::super::to_html(&reproduce_document(&d), &|_| None);
+        assert!(html.contains("does not match the paper&#39;s direction"));
+    }
+}

@@ -1,0 +1,4 @@
+//! Test modules.
+
+mod cal_spec;
+mod sweep_spec;
