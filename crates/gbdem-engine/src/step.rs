@@ -95,20 +95,25 @@ struct ChunkReport {
     events: Vec<CrackEvent>,
 }
 
-/// Geometry and relative motion of the pair (a, b), and the lever arms la, lb (m) from each
+/// Geometry of the pair (a, b) now and the plain relative displacement of its contact point
+/// over the step: what every contact model needs. The lever arms la, lb (m) run from each
 /// centre to the contact point along the normal (the contact point is xa + la·n = xb − lb·n).
 ///
 /// Because both lever arms are parallel to n, the spin terms reduce to one cross product:
 /// v_rel = (vb − va) − (la ωa + lb ωb) × n, and the torques of a force f on the two particles
 /// are −la (n × f) and −lb (n × f).
+struct PairGeometry {
+    n: Vec3,
+    dist: f64,
+    gap: f64,
+    la: f64,
+    lb: f64,
+    /// Contact-point relative displacement increment (m), spin terms included.
+    du_raw: Vec3,
+}
+
 #[inline(always)]
-fn pair_kinematics(
-    inp: &PassInput,
-    a: usize,
-    b: usize,
-    d: Vec3,
-    dist2: f64,
-) -> (Kinematics, f64, f64) {
+fn pair_geometry(inp: &PassInput, a: usize, b: usize, d: Vec3, dist2: f64) -> PairGeometry {
     let (ra, rb) = (inp.radius[a], inp.radius[b]);
     let dist = dist2.sqrt();
     let n = d * (1.0 / dist);
@@ -117,27 +122,44 @@ fn pair_kinematics(
     let lb = rb + 0.5 * gap;
     let dv = inp.vel[b] - inp.vel[a];
     let (wa, wb) = (inp.angvel[a], inp.angvel[b]);
+    let du_raw = (dv - (wa * la + wb * lb).cross(n)) * inp.increment_dt;
+    PairGeometry {
+        n,
+        dist,
+        gap,
+        la,
+        lb,
+        du_raw,
+    }
+}
+
+/// The full kinematics of a pair whose model carries forces in the contact frame (linear,
+/// parallel bond): the rotation of the normal over the step, the exact normal increment and
+/// the relative rotations. The smooth joint, whose frame is fixed, needs only
+/// [`PairGeometry`], so its pairs skip this.
+#[inline(always)]
+fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, g: &PairGeometry) -> Kinematics {
+    let n = g.n;
     let dt = inp.increment_dt;
-    let du_raw = (dv - (wa * la + wb * lb).cross(n)) * dt;
-    let delta = dv * dt;
+    let delta = (inp.vel[b] - inp.vel[a]) * dt;
+    let (wa, wb) = (inp.angvel[a], inp.angvel[b]);
     let d_old = d - delta;
     let dist_old = d_old.length();
     let n_old = d_old * (1.0 / dist_old);
     // The normal increment is the exact change of the centre distance, (d + d_old)·Δd /
     // (|d| + |d_old|), not Δu·n: projecting on the end-of-step normal would read a pair that
     // turns rigidly by θ as opening by |d|(1 − cos θ) every step.
-    let dun = delta.dot(d + d_old) / (dist + dist_old);
-    let du = du_raw + n * (dun - du_raw.dot(n));
-    let kin = Kinematics {
+    let dun = delta.dot(d + d_old) / (g.dist + dist_old);
+    let du = g.du_raw + n * (dun - g.du_raw.dot(n));
+    Kinematics {
         n,
         tilt: Tilt::between(n_old, n),
-        gap,
+        gap: g.gap,
         du,
-        du_joint: du_raw,
+        du_joint: g.du_raw,
         dtheta: (wb - wa) * dt,
         twist: 0.5 * (wa + wb).dot(n) * dt,
-    };
-    (kin, la, lb)
+    }
 }
 
 fn force_chunk(inp: &PassInput, mut c: PairChunk) -> ChunkReport {
@@ -174,12 +196,13 @@ fn pair_force(inp: &PassInput, c: &mut PairChunk, k: usize, rep: &mut ChunkRepor
         c.torque_j[local] = Vec3::ZERO;
         return (Vec3::ZERO, Vec3::ZERO);
     }
-    let (kin, la, lb) = pair_kinematics(inp, a, b, d, dist2);
-    let n = kin.n;
+    let g = pair_geometry(inp, a, b, d, dist2);
+    let (n, la, lb) = (g.n, g.la, g.lb);
     let mut f: Vec3;
     let mut moment = Vec3::ZERO;
     match model {
         PairModel::Linear | PairModel::ParallelBond => {
+            let kin = pair_kinematics(inp, a, b, d, &g);
             let pm = inp.materials.pair(inp.material[a], inp.material[b]);
             let (kn, ks) = ball_ball_stiffness(inp.radius[a], inp.radius[b], pm);
             let lp = linear::LinearParams {
@@ -237,7 +260,7 @@ fn pair_force(inp: &PassInput, c: &mut PairChunk, k: usize, rep: &mut ChunkRepor
         }
         PairModel::SmoothJoint => {
             let joint = &mut c.joints[inp.link[k] as usize - c.joint_start];
-            let out = smooth_joint::update(kin.du_joint, &joint.params, &mut joint.state);
+            let out = smooth_joint::update(g.du_raw, &joint.params, &mut joint.state);
             f = joint.state.normal * out.normal + out.shear;
             rep.slip += out.slip_energy;
             if joint.state.bonded || out.normal > 0.0 {
