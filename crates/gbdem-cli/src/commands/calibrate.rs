@@ -149,6 +149,39 @@ impl Evaluator for CliEvaluator<'_> {
     }
 }
 
+/// Keep the packing the same in every evaluation: unless the spec sets them, the genesis
+/// contact modulus and stiffness ratio are fixed at the base material's (otherwise they follow
+/// the minerals' moduli, so a stiffness parameter would also change the packing, and the
+/// objective would carry the specimen-to-specimen scatter of a new packing at every step).
+fn pin_genesis(
+    problem: &mut gbdem_studies::calibrate::CalProblem,
+    base: &gbdem_io::config::MaterialFile,
+) -> Result<()> {
+    let cfg = base.resolve().map_err(|e| study_error(e.into()))?;
+    let sets = |key: &str| {
+        problem
+            .set
+            .iter()
+            .any(|s| s.split('=').next().map(str::trim) == Some(key))
+    };
+    let mut pins = Vec::new();
+    if !sets("genesis.contact_emod_gpa") {
+        pins.push(format!(
+            "genesis.contact_emod_gpa={:?}",
+            cfg.packing.contact_emod / 1e9
+        ));
+    }
+    if !sets("genesis.contact_kratio") {
+        pins.push(format!(
+            "genesis.contact_kratio={:?}",
+            cfg.packing.contact_kratio
+        ));
+    }
+    pins.append(&mut problem.set);
+    problem.set = pins;
+    Ok(())
+}
+
 /// `gbdem calibrate`.
 pub fn run(args: &CalibrateArgs) -> Result<()> {
     let text = files::read_text(&args.spec).map_err(study_error)?;
@@ -160,7 +193,8 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         .with_overrides(&spec.set)
         .map_err(|e| study_error(e.into()))?;
     let table = base.to_table().map_err(|e| study_error(e.into()))?;
-    let problem = spec.resolve(&table).map_err(study_error)?;
+    let mut problem = spec.resolve(&table).map_err(study_error)?;
+    pin_genesis(&mut problem, &base)?;
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("runs").join(format!(
             "calibrate-{}",

@@ -2,6 +2,7 @@
 
 mod config_errors;
 mod lab_runs;
+mod long_runs;
 mod specimen;
 mod studies;
 

@@ -60,11 +60,20 @@ start = 1.0
 fn synthetic_calibration_recovers_known_parameters() {
     let dir = temp_dir("synthetic-cal");
     let known = [1.6, 0.7];
-    // the overrides of the known parameters, exactly as the calibration builds them
+    // the overrides of the known parameters, exactly as the calibration builds them, on the
+    // packing of the base material (the calibration keeps the genesis modulus fixed)
     let spec = CalSpec::from_str(&cal_text("ucs_mpa = 1.0"), dir.join("probe.toml")).unwrap();
     let base = load_material(&spec.material, &spec.set).unwrap();
     let problem = spec.resolve(&base.to_table().unwrap()).unwrap();
-    let overrides = problem.overrides(&known);
+    let cfg = base.resolve().unwrap();
+    let mut overrides = vec![
+        format!(
+            "genesis.contact_emod_gpa={:?}",
+            cfg.packing.contact_emod / 1e9
+        ),
+        format!("genesis.contact_kratio={:?}", cfg.packing.contact_kratio),
+    ];
+    overrides.extend(problem.overrides(&known));
     let t = Instant::now();
     let mut cmd = gbdem();
     cmd.args(["ucs", "--quick", "--seed", "1", "--quiet", "--out"])

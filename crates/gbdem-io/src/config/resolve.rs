@@ -423,8 +423,12 @@ impl MaterialFile {
             min_contacts: g.min_contacts,
             floater_rounds: g.floater_rounds,
             floater_growth_cap: g.floater_growth_cap,
-            contact_emod: mean(&|m| m.linear.emod),
-            contact_kratio: mean(&|m| m.linear.kratio),
+            contact_emod: g
+                .contact_emod_gpa
+                .map_or_else(|| mean(&|m| m.linear.emod), |e| e * GPA),
+            contact_kratio: g
+                .contact_kratio
+                .unwrap_or_else(|| mean(&|m| m.linear.kratio)),
             wall_emod: self.platens.emod_gpa * GPA,
             density: mean(&|m| m.density),
             damping: g.damping,

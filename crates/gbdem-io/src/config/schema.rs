@@ -223,9 +223,10 @@ pub struct ParticlesSection {
     pub size_distribution: SizeDistributionKind,
 }
 
-/// `[genesis]`: the packing genesis (physics.md §7). The genesis contact modulus, stiffness
-/// ratio and density are the volume-fraction-weighted means over the minerals; the wall modulus
-/// is `platens.emod_gpa`.
+/// `[genesis]`: the packing genesis (physics.md §7). The genesis contact modulus and stiffness
+/// ratio are `contact_emod_gpa` and `contact_kratio` when given, else the volume-fraction-
+/// weighted means over the minerals; the density is that mean; the wall modulus is
+/// `platens.emod_gpa`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GenesisSection {
@@ -255,6 +256,15 @@ pub struct GenesisSection {
     pub damping: f64,
     /// Contacts with a gap up to this are cemented (mm); default 0.
     pub install_gap_mm: f64,
+    /// Linear contact modulus during genesis (GPa); default: the volume-fraction-weighted
+    /// mean of the minerals' `emod_gpa`. Fixing it keeps the packing the same while the
+    /// minerals' moduli change (`gbdem calibrate` does so).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_emod_gpa: Option<f64>,
+    /// Normal-to-shear stiffness ratio during genesis; default: the volume-fraction-weighted
+    /// mean of the minerals' `kratio`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_kratio: Option<f64>,
     /// Seed of every random choice of the genesis and the grain structure; default 1.
     pub seed: u64,
 }
@@ -275,6 +285,8 @@ impl Default for GenesisSection {
             floater_growth_cap: 1.25,
             damping: 0.7,
             install_gap_mm: 0.0,
+            contact_emod_gpa: None,
+            contact_kratio: None,
             seed: 1,
         }
     }

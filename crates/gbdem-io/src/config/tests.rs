@@ -885,3 +885,27 @@ fn overrides_can_repair_the_raw_file() {
     let f = MaterialFile::load_with_overrides(&path, &["particles.diameter_min_mm=1.0"]).unwrap();
     assert_eq!(f.origin, path);
 }
+
+#[test]
+fn genesis_contact_modulus_defaults_to_the_mineral_mean_and_can_be_fixed() {
+    let base = with(&[]).unwrap().resolve().unwrap();
+    let fixed = with(&[
+        "genesis.contact_emod_gpa=1.25",
+        "genesis.contact_kratio=1.5",
+        "minerals.quartz.emod_gpa=9",
+    ])
+    .unwrap()
+    .resolve()
+    .unwrap();
+    assert_eq!(fixed.packing.contact_emod, 1.25e9);
+    assert_eq!(fixed.packing.contact_kratio, 1.5);
+    // without the key the genesis modulus follows the minerals'
+    let moved = with(&["minerals.quartz.emod_gpa=9"])
+        .unwrap()
+        .resolve()
+        .unwrap();
+    assert!(moved.packing.contact_emod > base.packing.contact_emod);
+    let e = error(&["genesis.contact_emod_gpa=-1"], "genesis.contact_emod_gpa");
+    assert!(e.to_string().contains("-1"), "{e}");
+    error(&["genesis.contact_kratio=0"], "genesis.contact_kratio");
+}

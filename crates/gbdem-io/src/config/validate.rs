@@ -224,6 +224,12 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
         Bound::Open(1.0),
     )?;
     non_negative("genesis.install_gap_mm", g.install_gap_mm)?;
+    if let Some(e) = g.contact_emod_gpa {
+        positive("genesis.contact_emod_gpa", e)?;
+    }
+    if let Some(k) = g.contact_kratio {
+        positive("genesis.contact_kratio", k)?;
+    }
 
     if f.grains.sizing == GrainSizingKind::Count {
         match f.grains.count {
