@@ -46,13 +46,24 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     } else {
         args.thread_counts.clone()
     };
+    // Each timing runs on a copy of the packing, except the last, which takes the packing
+    // itself (one timing: no copy, so the peak memory is that of one world).
+    let runs = counts.len() * args.repeat;
+    let mut base = Some(base);
+    let mut run_index = 0;
     for threads in counts {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
-        let mut best: Option<(f64, gbdem_engine::World)> = None;
+        let mut best: Option<Timing> = None;
         for _ in 0..args.repeat {
-            let mut world = base.clone();
+            run_index += 1;
+            let mut world = if run_index == runs {
+                base.take().expect("the packing is kept until the last run")
+            } else {
+                base.clone()
+                    .expect("the packing is kept until the last run")
+            };
             let seconds = pool.install(|| -> Result<f64> {
                 world.run(args.warmup)?;
                 world.timings = Default::default();
@@ -60,33 +71,52 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 world.run(args.steps)?;
                 Ok(t.elapsed().as_secs_f64())
             })?;
-            if best.as_ref().is_none_or(|(s, _)| seconds < *s) {
-                best = Some((seconds, world));
+            if best.as_ref().is_none_or(|b| seconds < b.seconds) {
+                best = Some(Timing {
+                    seconds,
+                    contacts: world.active_contacts() + world.active_wall_contacts(),
+                    particles: world.particles.len(),
+                    pairs: world.contacts.pairs.len(),
+                    dt: world.dt(),
+                    memory_bytes: world.memory_bytes(),
+                    stages: world.timings.entries().to_vec(),
+                });
             }
         }
-        let (seconds, world) = best.expect("at least one repetition");
-        report(args, &model, &world, threads, seconds, setup);
+        let best = best.expect("at least one repetition");
+        report(args, &model, &best, threads, setup);
     }
     Ok(())
 }
 
-fn report(
-    args: &BenchArgs,
-    model: &BenchModel,
-    world: &gbdem_engine::World,
-    threads: usize,
+/// The figures of one timed run.
+struct Timing {
     seconds: f64,
-    setup: f64,
-) {
-    let contacts = world.active_contacts() + world.active_wall_contacts();
-    let particles = world.particles.len();
+    contacts: usize,
+    particles: usize,
+    pairs: usize,
+    dt: f64,
+    memory_bytes: usize,
+    stages: Vec<(&'static str, f64)>,
+}
+
+/// Peak resident memory of this process (bytes), where the OS reports it (Linux).
+fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+fn report(args: &BenchArgs, model: &BenchModel, t: &Timing, threads: usize, setup: f64) {
+    let (seconds, contacts, particles) = (t.seconds, t.contacts, t.particles);
     let steps = args.steps;
     let pps = particles as f64 * steps as f64 / seconds;
     let cps = contacts as f64 * steps as f64 / seconds;
-    let bytes_per_particle = world.memory_bytes() as f64 / particles as f64;
-    let stages: serde_json::Map<String, serde_json::Value> = world
-        .timings
-        .entries()
+    let bytes_per_particle = t.memory_bytes as f64 / particles as f64;
+    let peak_rss_per_particle = peak_rss_bytes().map(|b| b as f64 / particles as f64);
+    let stages: serde_json::Map<String, serde_json::Value> = t
+        .stages
         .iter()
         .map(|(name, s)| {
             (
@@ -106,9 +136,10 @@ fn report(
             "threads": threads,
             "model": model.name(),
             "setup_seconds": setup,
-            "dt_s": world.dt(),
-            "pairs": world.contacts.pairs.len(),
+            "dt_s": t.dt,
+            "pairs": t.pairs,
             "bytes_per_particle": bytes_per_particle,
+            "peak_rss_bytes_per_particle": peak_rss_per_particle,
             "stages": stages,
         });
         println!("{v}");
@@ -123,7 +154,10 @@ fn report(
         println!("contact-steps/s       {cps:.3e}");
         println!("setup seconds         {setup:.1}");
         println!("memory per particle   {bytes_per_particle:.0} B (engine state)");
-        for (name, s) in world.timings.entries() {
+        if let Some(rss) = peak_rss_per_particle {
+            println!("peak RSS per particle {rss:.0} B (whole process so far)");
+        }
+        for (name, s) in &t.stages {
             println!("  {name:<19} {:.3} ms/step", s * 1e3 / steps as f64);
         }
         println!();
