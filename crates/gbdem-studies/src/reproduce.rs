@@ -69,15 +69,15 @@ pub fn clay_sweep(
     scale: Scale,
     seeds: Vec<u64>,
 ) -> SweepSpec {
-    SweepSpec {
-        name: "clay".into(),
+    let study = UcsStudy {
+        name: "clay",
         material,
         set,
-        test: TestSpec::Ucs,
-        quick: scale.quick(),
+        scale,
         seeds,
-        combine: Combine::Grid,
-        parameters: vec![Parameter {
+    };
+    study.sweep(
+        Parameter {
             key: "minerals.clay.fraction".into(),
             values: paper::CLAY_FRACTIONS
                 .iter()
@@ -85,17 +85,13 @@ pub fn clay_sweep(
                 .collect(),
             label: "clay fraction h".into(),
             x: paper::CLAY_FRACTIONS.to_vec(),
-        }],
-        fit: FitSpec {
-            degree: 2,
-            columns: vec![
-                columns::UCS.into(),
-                columns::DAMAGE.into(),
-                columns::INITIATION.into(),
-            ],
-            against: 0,
         },
-    }
+        vec![
+            columns::UCS.into(),
+            columns::DAMAGE.into(),
+            columns::INITIATION.into(),
+        ],
+    )
 }
 
 /// The grain-count sweep of the paper (UCS with 25,000 … 500 grains, scaled by
@@ -108,15 +104,15 @@ pub fn grain_sweep(
     volume_ratio: f64,
 ) -> SweepSpec {
     set.push("grains.sizing=\"count\"".into());
-    SweepSpec {
-        name: "grains".into(),
+    let study = UcsStudy {
+        name: "grains",
         material,
         set,
-        test: TestSpec::Ucs,
-        quick: scale.quick(),
+        scale,
         seeds,
-        combine: Combine::Grid,
-        parameters: vec![Parameter {
+    };
+    study.sweep(
+        Parameter {
             key: "grains.count".into(),
             values: scaled_grain_counts(volume_ratio)
                 .into_iter()
@@ -124,12 +120,37 @@ pub fn grain_sweep(
                 .collect(),
             label: "grain count (paper's specimen)".into(),
             x: paper::GRAIN_COUNTS.iter().map(|&c| c as f64).collect(),
-        }],
-        fit: FitSpec {
-            degree: 2,
-            columns: vec![columns::INTER.into(), columns::UCS.into()],
-            against: 0,
         },
+        vec![columns::INTER.into(), columns::UCS.into()],
+    )
+}
+
+/// What the paper's two UCS sweeps share: one swept key, a quadratic fit of `columns`.
+struct UcsStudy {
+    name: &'static str,
+    material: MaterialRef,
+    set: Vec<String>,
+    scale: Scale,
+    seeds: Vec<u64>,
+}
+
+impl UcsStudy {
+    fn sweep(self, parameter: Parameter, columns: Vec<String>) -> SweepSpec {
+        SweepSpec {
+            name: self.name.into(),
+            material: self.material,
+            set: self.set,
+            test: TestSpec::Ucs,
+            quick: self.scale.quick(),
+            seeds: self.seeds,
+            combine: Combine::Grid,
+            parameters: vec![parameter],
+            fit: FitSpec {
+                degree: 2,
+                columns,
+                against: 0,
+            },
+        }
     }
 }
 
