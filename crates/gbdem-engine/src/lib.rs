@@ -14,12 +14,16 @@
 //! [`params`] step constants · [`step`] the pipeline · [`world`] the state · [`energy`]
 //! bookkeeping · [`events`] crack events · [`error`] faults.
 
+#[cfg(target_arch = "x86_64")]
+mod batch;
 pub mod control;
 pub mod detection;
 pub mod energy;
 pub mod error;
 pub mod events;
 pub mod interactions;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 pub mod materials;
 pub mod math;
 pub mod models;

@@ -20,9 +20,13 @@ use rayon::prelude::*;
 
 use crate::profile::since;
 
+#[cfg(target_arch = "x86_64")]
+use crate::batch;
 use crate::error::EngineError;
 use crate::events::{BondKind, BreakMode, CrackEvent};
 use crate::interactions::{PairModel, ParallelBond, SmoothJoint};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::LANES;
 use crate::materials::{MaterialTable, ball_ball_stiffness, ball_wall_stiffness};
 use crate::math::{Tilt, Vec3};
 use crate::models::parallel_bond::{self, BondOutcome, BondStatus};
@@ -51,20 +55,20 @@ fn split_at_offsets<'a, T>(mut s: &'a mut [T], starts: &[usize]) -> Vec<&'a mut 
 }
 
 /// Read-only inputs of the force pass.
-struct PassInput<'a> {
-    pos: &'a [Vec3],
-    vel: &'a [Vec3],
-    angvel: &'a [Vec3],
-    radius: &'a [f64],
-    material: &'a [u16],
-    materials: &'a MaterialTable,
-    pi: &'a [u32],
-    pj: &'a [u32],
+pub(crate) struct PassInput<'a> {
+    pub(crate) pos: &'a [Vec3],
+    pub(crate) vel: &'a [Vec3],
+    pub(crate) angvel: &'a [Vec3],
+    pub(crate) radius: &'a [f64],
+    pub(crate) material: &'a [u16],
+    pub(crate) materials: &'a MaterialTable,
+    pub(crate) pi: &'a [u32],
+    pub(crate) pj: &'a [u32],
     link: &'a [u32],
     row_start: &'a [u32],
     /// Δt used for the displacement increments: the step's Δt, or 0 for a force pass that
     /// follows no motion (preparation, bond installation).
-    increment_dt: f64,
+    pub(crate) increment_dt: f64,
     step: u64,
     time: f64,
 }
@@ -162,16 +166,81 @@ fn pair_kinematics(inp: &PassInput, a: usize, b: usize, d: Vec3, g: &PairGeometr
     }
 }
 
-fn force_chunk(inp: &PassInput, mut c: PairChunk) -> ChunkReport {
+/// The force pass of one work item: every pair of its rows in pair order, four unbonded
+/// linear pairs at a time where four in a row are unbonded ([`crate::batch`]), one at a time
+/// otherwise; then the i-side row sums, in pair order. Uses the AVX2 copy of the loop where
+/// the CPU has AVX2 (the arithmetic, and so the result, is the same).
+fn force_chunk(inp: &PassInput, c: PairChunk) -> ChunkReport {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { force_chunk_avx2(inp, c) };
+    }
+    force_chunk_body::<false>(inp, c)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn force_chunk_avx2(inp: &PassInput, c: PairChunk) -> ChunkReport {
+    force_chunk_body::<true>(inp, c)
+}
+
+/// The loop of [`force_chunk`]; `BATCH` (only in the AVX2 copy) turns the four-pair
+/// kernel on.
+#[inline(always)]
+fn force_chunk_body<const BATCH: bool>(inp: &PassInput, mut c: PairChunk) -> ChunkReport {
     let mut rep = ChunkReport::default();
+    let count = c.model.len();
+    let mut torque_i = vec![Vec3::ZERO; count];
+    let mut local = 0;
+    while local < count {
+        #[cfg(target_arch = "x86_64")]
+        if BATCH
+            && local + LANES <= count
+            && c.model[local..local + LANES]
+                .iter()
+                .all(|&m| m == PairModel::Linear)
+        {
+            let k = c.start + local;
+            let range = local..local + LANES;
+            match batch::linear_x4(inp, k, &c.shear[range.clone()]) {
+                Some(out) => {
+                    let (f, tj) = (out.force.to_vecs(), out.torque_j.to_vecs());
+                    let (sh, ti) = (out.shear.to_vecs(), out.torque_i.to_vecs());
+                    let slip = out.slip.to_array();
+                    c.force[range.clone()].copy_from_slice(&f);
+                    c.torque_j[range.clone()].copy_from_slice(&tj);
+                    c.shear[range.clone()].copy_from_slice(&sh);
+                    torque_i[range].copy_from_slice(&ti);
+                    for s in slip {
+                        rep.slip += s;
+                    }
+                    rep.active += out.active;
+                }
+                None => {
+                    for l in range {
+                        c.force[l] = Vec3::ZERO;
+                        c.torque_j[l] = Vec3::ZERO;
+                        c.shear[l] = Vec3::ZERO;
+                        torque_i[l] = Vec3::ZERO;
+                    }
+                }
+            }
+            local += LANES;
+            continue;
+        }
+        let k = c.start + local;
+        let (_, ti) = pair_force(inp, &mut c, k, &mut rep);
+        torque_i[local] = ti;
+        local += 1;
+    }
     for r in 0..c.row_force.len() {
         let row = c.first_row + r;
         let mut row_f = Vec3::ZERO;
         let mut row_t = Vec3::ZERO;
         for k in inp.row_start[row] as usize..inp.row_start[row + 1] as usize {
-            let (f, ti) = pair_force(inp, &mut c, k, &mut rep);
-            row_f += f;
-            row_t += ti;
+            row_f += c.force[k - c.start];
+            row_t += torque_i[k - c.start];
         }
         c.row_force[r] = row_f;
         c.row_torque[r] = row_t;
@@ -948,4 +1017,183 @@ fn damping_force(f: Vec3, v: Vec3, alpha: f64) -> Vec3 {
         -alpha * f.y.abs() * sgn(v.y),
         -alpha * f.z.abs() * sgn(v.z),
     )
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::materials::LinearMaterial;
+    use rand::{Rng, SeedableRng};
+
+    type TestRng = rand_chacha::ChaCha8Rng;
+
+    /// Uniform in [lo, hi).
+    fn uniform(rng: &mut TestRng, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+
+    /// Random linear pairs of every kind the scalar path branches on: overlapping,
+    /// listed but apart, exactly touching, frictionless, new (zero stored shear), sticking
+    /// and sliding, in random groups.
+    fn random_case(rng: &mut TestRng, pairs: usize) -> Case {
+        let n = 2 * pairs;
+        let mut pos = Vec::with_capacity(n);
+        let mut radius = Vec::with_capacity(n);
+        let mut shear = Vec::with_capacity(pairs);
+        for _ in 0..pairs {
+            let (ra, rb) = (uniform(rng, 0.5e-3, 1e-3), uniform(rng, 0.5e-3, 1e-3));
+            let dir = Vec3::new(
+                uniform(rng, -1.0, 1.0),
+                uniform(rng, -1.0, 1.0),
+                uniform(rng, -1.0, 1.0),
+            )
+            .normalize();
+            let gap = match rng.next_u64() % 4 {
+                0 => uniform(rng, 1e-6, 3e-5), // listed, apart
+                1 => 0.0,                      // touching exactly
+                _ => -uniform(rng, 0.0, 2e-5), // overlapping
+            };
+            let a = Vec3::new(
+                uniform(rng, -0.01, 0.01),
+                uniform(rng, -0.01, 0.01),
+                uniform(rng, -0.01, 0.01),
+            );
+            pos.push(a);
+            pos.push(a + dir * (ra + rb + gap));
+            radius.push(ra);
+            radius.push(rb);
+            let s = match rng.next_u64() % 3 {
+                0 => Vec3::ZERO,
+                1 => Vec3::new(uniform(rng, -1.0, 1.0), 0.3, -0.2) * 1e-3,
+                _ => Vec3::new(uniform(rng, -1.0, 1.0), 0.3, -0.2) * 50.0,
+            };
+            shear.push(s - dir * s.dot(dir));
+        }
+        let v = |rng: &mut TestRng, s: f64| {
+            Vec3::new(
+                uniform(rng, -s, s),
+                uniform(rng, -s, s),
+                uniform(rng, -s, s),
+            )
+        };
+        let vel = (0..n).map(|_| v(rng, 0.5)).collect();
+        let angvel = (0..n).map(|_| v(rng, 300.0)).collect();
+        let material = (0..n).map(|_| (rng.next_u64() % 2) as u16).collect();
+        Case {
+            pos,
+            vel,
+            angvel,
+            radius,
+            material,
+            shear,
+        }
+    }
+
+    /// Particles (two per pair) and stored shear forces of a test case.
+    struct Case {
+        pos: Vec<Vec3>,
+        vel: Vec<Vec3>,
+        angvel: Vec<Vec3>,
+        radius: Vec<f64>,
+        material: Vec<u16>,
+        shear: Vec<Vec3>,
+    }
+
+    /// Row forces, row torques, pair forces, torques on j, slip energy, active contacts.
+    type Outputs = (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, f64, usize);
+
+    fn run(inp: &PassInput, shear: &mut [Vec3], batched: bool) -> Outputs {
+        let pairs = shear.len();
+        let mut row_force = vec![Vec3::ZERO; pairs];
+        let mut row_torque = vec![Vec3::ZERO; pairs];
+        let mut model = vec![PairModel::Linear; pairs];
+        let mut force = vec![Vec3::ZERO; pairs];
+        let mut torque_j = vec![Vec3::ZERO; pairs];
+        let chunk = PairChunk {
+            first_row: 0,
+            row_force: &mut row_force,
+            row_torque: &mut row_torque,
+            start: 0,
+            model: &mut model,
+            shear,
+            force: &mut force,
+            torque_j: &mut torque_j,
+            bonds: &mut [],
+            bond_start: 0,
+            joints: &mut [],
+            joint_start: 0,
+        };
+        let rep = if batched {
+            // SAFETY: the caller checked for AVX2.
+            unsafe { force_chunk_avx2(inp, chunk) }
+        } else {
+            force_chunk_body::<false>(inp, chunk)
+        };
+        (row_force, row_torque, force, torque_j, rep.slip, rep.active)
+    }
+
+    #[test]
+    fn four_lane_linear_kernel_is_bitwise_the_scalar_one() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut rng = TestRng::seed_from_u64(7);
+        let materials = MaterialTable::new(vec![
+            LinearMaterial::new(1e9, 2.5, 0.5),
+            LinearMaterial::new(3e9, 1.5, 0.0),
+        ]);
+        let pairs = 4003; // not a multiple of four: the tail runs the scalar path
+        for _ in 0..3 {
+            let Case {
+                pos,
+                vel,
+                angvel,
+                radius,
+                material,
+                shear: shear0,
+            } = random_case(&mut rng, pairs);
+            let pi: Vec<u32> = (0..pairs as u32).map(|k| 2 * k).collect();
+            let pj: Vec<u32> = (0..pairs as u32).map(|k| 2 * k + 1).collect();
+            // one pair per row: particle 2k's row holds pair k, odd rows are empty
+            let row_start: Vec<u32> = (0..=pairs as u32).collect();
+            let link = vec![crate::interactions::NO_LINK; pairs];
+            let inp = PassInput {
+                pos: &pos,
+                vel: &vel,
+                angvel: &angvel,
+                radius: &radius,
+                material: &material,
+                materials: &materials,
+                pi: &pi,
+                pj: &pj,
+                link: &link,
+                row_start: &row_start,
+                increment_dt: 1e-6,
+                step: 1,
+                time: 1e-6,
+            };
+            let (mut s1, mut s2) = (shear0.clone(), shear0.clone());
+            let scalar = run(&inp, &mut s1, false);
+            let batched = run(&inp, &mut s2, true);
+            let bits = |v: &[Vec3]| -> Vec<[u64; 3]> {
+                v.iter().map(|x| x.to_array().map(f64::to_bits)).collect()
+            };
+            assert_eq!(bits(&s1), bits(&s2), "stored shear");
+            assert_eq!(bits(&scalar.0), bits(&batched.0), "row forces");
+            assert_eq!(bits(&scalar.1), bits(&batched.1), "row torques");
+            assert_eq!(bits(&scalar.2), bits(&batched.2), "pair forces");
+            assert_eq!(bits(&scalar.3), bits(&batched.3), "torques on j");
+            assert_eq!(scalar.4.to_bits(), batched.4.to_bits(), "slip energy");
+            assert_eq!(scalar.5, batched.5, "active contacts");
+            let sliding = s1
+                .iter()
+                .zip(&shear0)
+                .filter(|(a, b)| a.length() < 0.99 * b.length())
+                .count();
+            assert!(
+                scalar.4 > 0.0 && sliding > 100,
+                "the case must include sliding pairs"
+            );
+        }
+    }
 }
