@@ -191,7 +191,12 @@ fn force_chunk_avx2(inp: &PassInput, c: PairChunk) -> ChunkReport {
 fn force_chunk_body<const BATCH: bool>(inp: &PassInput, mut c: PairChunk) -> ChunkReport {
     let mut rep = ChunkReport::default();
     let count = c.model.len();
-    let mut torque_i = vec![Vec3::ZERO; count];
+    let mut rows = RowSums::new(
+        inp,
+        c.first_row,
+        std::mem::take(&mut c.row_force),
+        std::mem::take(&mut c.row_torque),
+    );
     let mut local = 0;
     while local < count {
         #[cfg(target_arch = "x86_64")]
@@ -210,10 +215,10 @@ fn force_chunk_body<const BATCH: bool>(inp: &PassInput, mut c: PairChunk) -> Chu
                     let slip = out.slip.to_array();
                     c.force[range.clone()].copy_from_slice(&f);
                     c.torque_j[range.clone()].copy_from_slice(&tj);
-                    c.shear[range.clone()].copy_from_slice(&sh);
-                    torque_i[range].copy_from_slice(&ti);
-                    for s in slip {
-                        rep.slip += s;
+                    c.shear[range].copy_from_slice(&sh);
+                    for l in 0..LANES {
+                        rep.slip += slip[l];
+                        rows.add(k + l, f[l], ti[l]);
                     }
                     rep.active += out.active;
                 }
@@ -222,7 +227,9 @@ fn force_chunk_body<const BATCH: bool>(inp: &PassInput, mut c: PairChunk) -> Chu
                         c.force[l] = Vec3::ZERO;
                         c.torque_j[l] = Vec3::ZERO;
                         c.shear[l] = Vec3::ZERO;
-                        torque_i[l] = Vec3::ZERO;
+                    }
+                    for l in 0..LANES {
+                        rows.add(k + l, Vec3::ZERO, Vec3::ZERO);
                     }
                 }
             }
@@ -230,22 +237,83 @@ fn force_chunk_body<const BATCH: bool>(inp: &PassInput, mut c: PairChunk) -> Chu
             continue;
         }
         let k = c.start + local;
-        let (_, ti) = pair_force(inp, &mut c, k, &mut rep);
-        torque_i[local] = ti;
+        let (f, ti) = pair_force(inp, &mut c, k, &mut rep);
+        rows.add(k, f, ti);
         local += 1;
     }
-    for r in 0..c.row_force.len() {
-        let row = c.first_row + r;
-        let mut row_f = Vec3::ZERO;
-        let mut row_t = Vec3::ZERO;
-        for k in inp.row_start[row] as usize..inp.row_start[row + 1] as usize {
-            row_f += c.force[k - c.start];
-            row_t += torque_i[k - c.start];
-        }
-        c.row_force[r] = row_f;
-        c.row_torque[r] = row_t;
-    }
+    rows.finish();
     rep
+}
+
+/// The i-side sums of a work item's rows (force on i is minus the sum, torque on i the sum),
+/// fed pair by pair in pair order, so each row is summed in the same order as ever.
+struct RowSums<'a, 'b> {
+    row_start: &'b [u32],
+    first_row: usize,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    /// Current row (local index) and the pair index where the next row starts.
+    row: usize,
+    next_start: usize,
+    f: Vec3,
+    t: Vec3,
+}
+
+impl<'a, 'b> RowSums<'a, 'b> {
+    fn new(
+        inp: &PassInput<'b>,
+        first_row: usize,
+        force: &'a mut [Vec3],
+        torque: &'a mut [Vec3],
+    ) -> Self {
+        let next_start = if force.is_empty() {
+            usize::MAX
+        } else {
+            inp.row_start[first_row + 1] as usize
+        };
+        Self {
+            row_start: inp.row_start,
+            first_row,
+            force,
+            torque,
+            row: 0,
+            next_start,
+            f: Vec3::ZERO,
+            t: Vec3::ZERO,
+        }
+    }
+
+    /// Close the current row and move to the next one.
+    #[inline(always)]
+    fn close_row(&mut self) {
+        self.force[self.row] = self.f;
+        self.torque[self.row] = self.t;
+        self.f = Vec3::ZERO;
+        self.t = Vec3::ZERO;
+        self.row += 1;
+        self.next_start = if self.row < self.force.len() {
+            self.row_start[self.first_row + self.row + 1] as usize
+        } else {
+            usize::MAX
+        };
+    }
+
+    /// Add the (force on j, torque on i) of pair `k`.
+    #[inline(always)]
+    fn add(&mut self, k: usize, f: Vec3, t: Vec3) {
+        while k >= self.next_start {
+            self.close_row();
+        }
+        self.f += f;
+        self.t += t;
+    }
+
+    /// Close the remaining rows (the last one and any empty ones after it).
+    fn finish(mut self) {
+        while self.row < self.force.len() {
+            self.close_row();
+        }
+    }
 }
 
 /// Force pass of pair `k`: writes the force on j and the torque on j into the pair's slots and
@@ -1104,8 +1172,9 @@ mod tests {
 
     fn run(inp: &PassInput, shear: &mut [Vec3], batched: bool) -> Outputs {
         let pairs = shear.len();
-        let mut row_force = vec![Vec3::ZERO; pairs];
-        let mut row_torque = vec![Vec3::ZERO; pairs];
+        let rows = inp.row_start.len() - 1;
+        let mut row_force = vec![Vec3::NAN; rows];
+        let mut row_torque = vec![Vec3::NAN; rows];
         let mut model = vec![PairModel::Linear; pairs];
         let mut force = vec![Vec3::ZERO; pairs];
         let mut torque_j = vec![Vec3::ZERO; pairs];
@@ -1154,8 +1223,12 @@ mod tests {
             } = random_case(&mut rng, pairs);
             let pi: Vec<u32> = (0..pairs as u32).map(|k| 2 * k).collect();
             let pj: Vec<u32> = (0..pairs as u32).map(|k| 2 * k + 1).collect();
-            // one pair per row: particle 2k's row holds pair k, odd rows are empty
-            let row_start: Vec<u32> = (0..=pairs as u32).collect();
+            // rows of 0 to 5 pairs (the row sums must follow the pairs across the batches)
+            let mut row_start = vec![0u32];
+            while (*row_start.last().unwrap() as usize) < pairs {
+                let next = *row_start.last().unwrap() as usize + (rng.next_u64() % 6) as usize;
+                row_start.push(next.min(pairs) as u32);
+            }
             let link = vec![crate::interactions::NO_LINK; pairs];
             let inp = PassInput {
                 pos: &pos,
@@ -1185,6 +1258,13 @@ mod tests {
             assert_eq!(bits(&scalar.3), bits(&batched.3), "torques on j");
             assert_eq!(scalar.4.to_bits(), batched.4.to_bits(), "slip energy");
             assert_eq!(scalar.5, batched.5, "active contacts");
+            for (r, w) in row_start.windows(2).enumerate() {
+                let mut sum = Vec3::ZERO;
+                for k in w[0] as usize..w[1] as usize {
+                    sum += scalar.2[k];
+                }
+                assert_eq!(sum, batched.0[r], "row {r} sums its pairs in order");
+            }
             let sliding = s1
                 .iter()
                 .zip(&shear0)
