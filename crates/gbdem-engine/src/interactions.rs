@@ -107,24 +107,22 @@ impl PairSet {
         pair_key(self.i[k], self.j[k])
     }
 
-    fn push_from(&mut self, other: &PairSet, k: usize) {
+    /// Append pair `k` of `other` without its output slots (force, torque).
+    fn push_state(&mut self, other: &PairSet, k: usize) {
         self.i.push(other.i[k]);
         self.j.push(other.j[k]);
         self.model.push(other.model[k]);
         self.link.push(other.link[k]);
         self.shear.push(other.shear[k]);
-        self.force.push(other.force[k]);
-        self.torque_j.push(other.torque_j[k]);
     }
 
-    fn push_new(&mut self, i: u32, j: u32) {
+    /// Append a new unbonded pair without its output slots.
+    fn push_new_state(&mut self, i: u32, j: u32) {
         self.i.push(i);
         self.j.push(j);
         self.model.push(PairModel::Linear);
         self.link.push(NO_LINK);
         self.shear.push(Vec3::ZERO);
-        self.force.push(Vec3::ZERO);
-        self.torque_j.push(Vec3::ZERO);
     }
 }
 
@@ -202,6 +200,10 @@ pub fn pair_key(i: u32, j: u32) -> u64 {
 
 impl Interactions {
     /// Merge freshly detected candidate pairs (sorted) into the pair list.
+    ///
+    /// Memory: the state arrays (keys, model, link, shear) are merged first, with a map from
+    /// each new pair to its old index; the old state arrays are freed before the output slots
+    /// (force, torque) are carried over, so the old and new lists never coexist in full.
     pub(crate) fn merge_pairs(&mut self, candidates: &[(u32, u32)]) {
         let old = std::mem::take(&mut self.pairs);
         let mut new = PairSet::default();
@@ -211,8 +213,7 @@ impl Interactions {
         new.model.reserve(cap);
         new.link.reserve(cap);
         new.shear.reserve(cap);
-        new.force.reserve(cap);
-        new.torque_j.reserve(cap);
+        let mut from: Vec<u32> = Vec::with_capacity(cap);
         let (mut a, mut b) = (0usize, 0usize);
         while a < old.len() || b < candidates.len() {
             let ka = if a < old.len() { old.key(a) } else { u64::MAX };
@@ -222,19 +223,41 @@ impl Interactions {
                 u64::MAX
             };
             if ka == kb {
-                new.push_from(&old, a);
+                new.push_state(&old, a);
+                from.push(a as u32);
                 a += 1;
                 b += 1;
             } else if ka < kb {
                 if old.model[a] != PairModel::Linear {
-                    new.push_from(&old, a);
+                    new.push_state(&old, a);
+                    from.push(a as u32);
                 }
                 a += 1;
             } else {
-                new.push_new(candidates[b].0, candidates[b].1);
+                new.push_new_state(candidates[b].0, candidates[b].1);
+                from.push(u32::MAX);
                 b += 1;
             }
         }
+        let PairSet {
+            force: old_force,
+            torque_j: old_torque_j,
+            ..
+        } = old;
+        let carry = |slots: &[Vec3]| -> Vec<Vec3> {
+            from.iter()
+                .map(|&k| {
+                    if k == u32::MAX {
+                        Vec3::ZERO
+                    } else {
+                        slots[k as usize]
+                    }
+                })
+                .collect()
+        };
+        new.force = carry(&old_force);
+        drop(old_force);
+        new.torque_j = carry(&old_torque_j);
         self.pairs = new;
     }
 
