@@ -106,24 +106,6 @@ impl PairSet {
     pub(crate) fn key(&self, k: usize) -> u64 {
         pair_key(self.i[k], self.j[k])
     }
-
-    /// Append pair `k` of `other` without its output slots (force, torque).
-    fn push_state(&mut self, other: &PairSet, k: usize) {
-        self.i.push(other.i[k]);
-        self.j.push(other.j[k]);
-        self.model.push(other.model[k]);
-        self.link.push(other.link[k]);
-        self.shear.push(other.shear[k]);
-    }
-
-    /// Append a new unbonded pair without its output slots.
-    fn push_new_state(&mut self, i: u32, j: u32) {
-        self.i.push(i);
-        self.j.push(j);
-        self.model.push(PairModel::Linear);
-        self.link.push(NO_LINK);
-        self.shear.push(Vec3::ZERO);
-    }
 }
 
 /// Ball–wall pairs (structure-of-arrays, sorted by (particle, wall)).
@@ -201,19 +183,21 @@ pub fn pair_key(i: u32, j: u32) -> u64 {
 impl Interactions {
     /// Merge freshly detected candidate pairs (sorted) into the pair list.
     ///
-    /// Memory: the state arrays (keys, model, link, shear) are merged first, with a map from
-    /// each new pair to its old index; the old state arrays are freed before the output slots
-    /// (force, torque) are carried over, so the old and new lists never coexist in full.
-    pub(crate) fn merge_pairs(&mut self, candidates: &[(u32, u32)]) {
+    /// Memory: a first walk over the two sorted lists records where each new pair comes from
+    /// (an old pair or a candidate); then the new arrays are built one at a time, each old
+    /// array freed as soon as its successor exists, so the old and new lists never coexist in
+    /// full (this rebuild is the memory peak of a specimen genesis).
+    pub(crate) fn merge_pairs(&mut self, candidates: Vec<(u32, u32)>) {
+        /// Marks a `from` entry that indexes the candidates rather than the old pairs.
+        const CANDIDATE: u32 = 1 << 31;
         let old = std::mem::take(&mut self.pairs);
-        let mut new = PairSet::default();
-        let cap = candidates.len() + self.bonds.len() / 8 + self.joints.len() / 8 + 16;
-        new.i.reserve(cap);
-        new.j.reserve(cap);
-        new.model.reserve(cap);
-        new.link.reserve(cap);
-        new.shear.reserve(cap);
-        let mut from: Vec<u32> = Vec::with_capacity(cap);
+        assert!(
+            old.len() < CANDIDATE as usize && candidates.len() < CANDIDATE as usize,
+            "more than 2^31 pairs"
+        );
+        let mut from: Vec<u32> = Vec::with_capacity(
+            candidates.len() + self.bonds.len() / 8 + self.joints.len() / 8 + 16,
+        );
         let (mut a, mut b) = (0usize, 0usize);
         while a < old.len() || b < candidates.len() {
             let ka = if a < old.len() { old.key(a) } else { u64::MAX };
@@ -223,42 +207,52 @@ impl Interactions {
                 u64::MAX
             };
             if ka == kb {
-                new.push_state(&old, a);
                 from.push(a as u32);
                 a += 1;
                 b += 1;
             } else if ka < kb {
                 if old.model[a] != PairModel::Linear {
-                    new.push_state(&old, a);
                     from.push(a as u32);
                 }
                 a += 1;
             } else {
-                new.push_new_state(candidates[b].0, candidates[b].1);
-                from.push(u32::MAX);
+                from.push(b as u32 | CANDIDATE);
                 b += 1;
             }
         }
-        let PairSet {
-            force: old_force,
-            torque_j: old_torque_j,
-            ..
-        } = old;
-        let carry = |slots: &[Vec3]| -> Vec<Vec3> {
+        /// The new array: old values where the pair existed, `fresh(candidate)` otherwise.
+        fn carry<T: Copy>(from: &[u32], old: Vec<T>, fresh: impl Fn(usize) -> T) -> Vec<T> {
             from.iter()
-                .map(|&k| {
-                    if k == u32::MAX {
-                        Vec3::ZERO
+                .map(|&f| {
+                    if f & CANDIDATE != 0 {
+                        fresh((f & !CANDIDATE) as usize)
                     } else {
-                        slots[k as usize]
+                        old[f as usize]
                     }
                 })
                 .collect()
+        }
+        let PairSet {
+            i,
+            j,
+            model,
+            link,
+            shear,
+            force,
+            torque_j,
+        } = old;
+        let new_i = carry(&from, i, |b| candidates[b].0);
+        let new_j = carry(&from, j, |b| candidates[b].1);
+        drop(candidates);
+        self.pairs = PairSet {
+            i: new_i,
+            j: new_j,
+            model: carry(&from, model, |_| PairModel::Linear),
+            link: carry(&from, link, |_| NO_LINK),
+            shear: carry(&from, shear, |_| Vec3::ZERO),
+            force: carry(&from, force, |_| Vec3::ZERO),
+            torque_j: carry(&from, torque_j, |_| Vec3::ZERO),
         };
-        new.force = carry(&old_force);
-        drop(old_force);
-        new.torque_j = carry(&old_torque_j);
-        self.pairs = new;
     }
 
     /// Merge ball–wall candidates (sorted) into the wall-pair list.

@@ -536,7 +536,7 @@ impl World {
         let pairs = crate::detection::neighbors::ball_pairs(&p.pos, &p.radius, skin);
         let wall_pairs =
             crate::detection::neighbors::wall_pairs(&p.pos, &p.radius, &self.walls, skin);
-        self.contacts.merge_pairs(&pairs);
+        self.contacts.merge_pairs(pairs);
         self.contacts.merge_walls(&wall_pairs);
         self.contacts.rebuild_index(p.len());
         self.contacts.reference_pos.clone_from(&p.pos);

@@ -324,10 +324,7 @@ pub fn make_packing(
             safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY,
         },
         local_damping: params.damping,
-        // A narrow skin keeps the genesis neighbour list (and the memory peak) small. The
-        // skin changes only which separated pairs are listed, never a force: the packing is
-        // the same bitwise for any skin (checked: quick specimen and UCS, 0.1 vs 0.04 dmin).
-        skin: 0.04 * params.diameter_min,
+        skin: 0.1 * params.diameter_min,
         ..StepParams::default()
     };
     let domain = vessel.bounds().expanded(vessel.min_dimension());
