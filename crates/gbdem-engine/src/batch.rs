@@ -139,14 +139,13 @@ pub(crate) fn linear_x4(inp: &PassInput, k: usize, shear: &[Vec3]) -> Option<Lin
     let w = n.cross(f);
     let tj = -(w * lb) + V4::zero();
     let ti = -(w * la) - V4::zero();
-    let live = touch;
-    let active = live.and(overlap).count();
+    let active = touch.and(overlap).count();
     Some(LinearLanes {
-        force: live.select_v(f, V4::zero()),
-        torque_i: live.select_v(ti, V4::zero()),
-        torque_j: live.select_v(tj, V4::zero()),
-        shear: live.select_v(fs, V4::zero()),
-        slip: live.select(slip, F4::zero()),
+        force: touch.select_v(f, V4::zero()),
+        torque_i: touch.select_v(ti, V4::zero()),
+        torque_j: touch.select_v(tj, V4::zero()),
+        shear: touch.select_v(fs, V4::zero()),
+        slip: touch.select(slip, F4::zero()),
         active,
     })
 }

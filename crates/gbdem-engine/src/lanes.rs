@@ -162,37 +162,25 @@ impl M4 {
     }
 }
 
-impl Add for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn add(self, o: F4) -> F4 {
-        F4(avx!(_mm256_add_pd(self.0, o.0)))
-    }
+/// The lane-wise IEEE binary operators of [`F4`].
+macro_rules! f4_binary {
+    ($($trait:ident $method:ident $intrinsic:ident),*) => {$(
+        impl $trait for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $method(self, o: F4) -> F4 {
+                F4(avx!($intrinsic(self.0, o.0)))
+            }
+        }
+    )*};
 }
 
-impl Sub for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn sub(self, o: F4) -> F4 {
-        F4(avx!(_mm256_sub_pd(self.0, o.0)))
-    }
-}
-
-impl Mul for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn mul(self, o: F4) -> F4 {
-        F4(avx!(_mm256_mul_pd(self.0, o.0)))
-    }
-}
-
-impl Div for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn div(self, o: F4) -> F4 {
-        F4(avx!(_mm256_div_pd(self.0, o.0)))
-    }
-}
+f4_binary!(
+    Add add _mm256_add_pd,
+    Sub sub _mm256_sub_pd,
+    Mul mul _mm256_mul_pd,
+    Div div _mm256_div_pd
+);
 
 impl Neg for F4 {
     type Output = F4;
@@ -262,29 +250,24 @@ impl V4 {
     }
 }
 
-impl Add for V4 {
-    type Output = V4;
-    #[inline(always)]
-    fn add(self, o: V4) -> V4 {
-        V4 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
+/// Component-wise addition and subtraction of [`V4`].
+macro_rules! v4_binary {
+    ($($trait:ident $method:ident),*) => {$(
+        impl $trait for V4 {
+            type Output = V4;
+            #[inline(always)]
+            fn $method(self, o: V4) -> V4 {
+                V4 {
+                    x: self.x.$method(o.x),
+                    y: self.y.$method(o.y),
+                    z: self.z.$method(o.z),
+                }
+            }
         }
-    }
+    )*};
 }
 
-impl Sub for V4 {
-    type Output = V4;
-    #[inline(always)]
-    fn sub(self, o: V4) -> V4 {
-        V4 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-}
+v4_binary!(Add add, Sub sub);
 
 impl Mul<F4> for V4 {
     type Output = V4;
