@@ -109,9 +109,18 @@ pub struct ReproduceArgs {
     /// Material file (TOML) instead of a preset.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Override a key of the material file for every run: `--set loading.max_axial_strain=0.02`
+    /// (repeatable; the report lists the overrides).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Run only these parts (comma-separated; default all).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub only: Vec<ReproducePart>,
+    /// Run nothing: write the report from the runs finished so far (safe while the
+    /// reproduction runs). While runs are missing it is `report-partial.md`/`.html` with its
+    /// figures under `figures/partial/`, and it names the missing runs.
+    #[arg(long)]
+    pub report_only: bool,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,

@@ -7,11 +7,15 @@
 //!
 //! Folders: `table1/seed<s>/{ucs,brazilian,triaxial_<σ3>mpa}`, `clay/` and `grains/` (sweep
 //! folders with `sweep.csv`, `points.csv`, `fits.json`), `figures/`.
+//!
+//! `--report-only` runs nothing and reports the runs finished so far; while some are missing
+//! the report is `report-partial.md`/`.html` (figures in `figures/partial/`, sweep files not
+//! written), headed by the list of missing runs, so it can be read during a long reproduction.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use gbdem_studies::properties::LabRuns;
 use gbdem_studies::report::reproduce::{ReproduceData, reproduce_document};
 use gbdem_studies::reproduce::{
@@ -32,6 +36,7 @@ const MARKER: &str = "reproduce.json";
 
 fn table1_jobs(
     material: &MaterialRef,
+    set: &[String],
     quick: bool,
     seeds: &[u64],
     confinements: &[f64],
@@ -39,7 +44,7 @@ fn table1_jobs(
 ) -> Vec<Job> {
     let mut jobs = Vec::new();
     for &seed in seeds {
-        let model = model_args(material, Vec::new(), quick, seed);
+        let model = model_args(material, set.to_vec(), quick, seed);
         let dir = out.join("table1").join(format!("seed{seed}"));
         let mut push = |name: String, test: TestSpec| {
             jobs.push(Job {
@@ -61,9 +66,10 @@ fn table1_jobs(
     jobs
 }
 
-fn table1_runs(jobs: &[Job], results: &[JobResult]) -> LabRuns {
+fn table1_runs(jobs: &[Job], results: &[Option<JobResult>]) -> LabRuns {
     let mut runs = LabRuns::default();
     for (j, r) in jobs.iter().zip(results) {
+        let Some(r) = r else { continue };
         match j.test {
             TestSpec::Ucs => runs.ucs.push(r.summary.clone()),
             TestSpec::Brazilian => runs.brazilian.push(r.summary.clone()),
@@ -113,8 +119,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         Some(p) => MaterialRef::File(std::path::absolute(p).unwrap_or(p.clone())),
         None => MaterialRef::Preset(args.preset.clone()),
     };
-    let no_set: [&str; 0] = [];
-    let base = files::load_material(&material, &no_set).map_err(study_error)?;
+    let base = files::load_material(&material, &args.set).map_err(study_error)?;
     let cfg = base.resolve().map_err(|e| study_error(e.into()))?;
     let ratio = if scale.quick() {
         cfg.quick_vessel.volume() / cfg.vessel.volume()
@@ -137,16 +142,29 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("reproduce-{}", scale.name())));
 
     let t1_jobs = if parts.contains(&ReproducePart::Table1) {
-        table1_jobs(&material, scale.quick(), &seeds, &confinements, &out)
+        table1_jobs(
+            &material,
+            &args.set,
+            scale.quick(),
+            &seeds,
+            &confinements,
+            &out,
+        )
     } else {
         Vec::new()
     };
     let clay = parts
         .contains(&ReproducePart::Clay)
-        .then(|| clay_sweep(material.clone(), Vec::new(), scale, seeds.clone()));
-    let grains = parts
-        .contains(&ReproducePart::Grains)
-        .then(|| grain_sweep(material.clone(), Vec::new(), scale, seeds.clone(), ratio));
+        .then(|| clay_sweep(material.clone(), args.set.clone(), scale, seeds.clone()));
+    let grains = parts.contains(&ReproducePart::Grains).then(|| {
+        grain_sweep(
+            material.clone(),
+            args.set.clone(),
+            scale,
+            seeds.clone(),
+            ratio,
+        )
+    });
     let clay_jobs = clay
         .as_ref()
         .map(|s| sweep_jobs(s, &out.join("clay")))
@@ -159,32 +177,59 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     jobs.extend(clay_jobs.iter().cloned());
     jobs.extend(grain_jobs.iter().cloned());
     validate_jobs(&jobs)?;
-    prepare_study_dir(&out, MARKER)?;
-    files::write_json(
-        &out.join(MARKER),
-        &serde_json::json!({
-            "scale": scale.name(),
-            "seeds": seeds,
-            "material": format!("{material:?}"),
-            "volume_ratio": ratio,
-            "gbdem_version": version(),
-        }),
-    )
-    .map_err(study_error)?;
-    if !args.quiet {
-        eprintln!(
-            "reproduce ({} scale): {} lab runs on {} worker(s) → {}",
-            scale.name(),
-            jobs.len(),
-            rayon::current_num_threads().min(jobs.len().max(1)),
-            out.display()
-        );
-    }
-    let results = run_jobs(&jobs, args.quiet)?;
+    let results: Vec<Option<JobResult>> = if args.report_only {
+        if !out.join(MARKER).exists() {
+            return Err(input(format!(
+                "{}: no reproduction here (no {MARKER}); --report-only reports the runs of an earlier `gbdem reproduce --out {}`",
+                out.display(),
+                out.display()
+            )));
+        }
+        jobs.iter()
+            .map(|j| j.finished().with_context(|| format!("case {}", j.label)))
+            .collect::<Result<_>>()?
+    } else {
+        prepare_study_dir(&out, MARKER)?;
+        files::write_json(
+            &out.join(MARKER),
+            &serde_json::json!({
+                "scale": scale.name(),
+                "seeds": seeds,
+                "material": format!("{material:?}"),
+                "overrides": args.set,
+                "volume_ratio": ratio,
+                "gbdem_version": version(),
+            }),
+        )
+        .map_err(study_error)?;
+        if !args.quiet {
+            eprintln!(
+                "reproduce ({} scale): {} lab runs on {} worker(s) → {}",
+                scale.name(),
+                jobs.len(),
+                rayon::current_num_threads().min(jobs.len().max(1)),
+                out.display()
+            );
+        }
+        run_jobs(&jobs, args.quiet)?.into_iter().map(Some).collect()
+    };
+    let missing: Vec<&str> = jobs
+        .iter()
+        .zip(&results)
+        .filter(|(_, r)| r.is_none())
+        .map(|(j, _)| j.label.as_str())
+        .collect();
+    let partial = !missing.is_empty();
+    let (stem, fig_rel) = if partial {
+        ("report-partial", "figures/partial")
+    } else {
+        ("report", "figures")
+    };
     let (t1_res, rest) = results.split_at(t1_jobs.len());
     let (clay_res, grain_res) = rest.split_at(clay_jobs.len());
     let compute_seconds: f64 = results
         .iter()
+        .flatten()
         .filter_map(|r| {
             r.summary
                 .get("wall_seconds")
@@ -192,34 +237,35 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         })
         .sum();
 
-    let figs = out.join("figures");
+    let figs = out.join(fig_rel);
     std::fs::create_dir_all(&figs)?;
+    let sweep_out = |name: &str| (!partial).then(|| out.join(name));
     let table1 =
         (!t1_jobs.is_empty()).then(|| table1_study(&table1_runs(&t1_jobs, t1_res), &confinements));
     let clay_study = match &clay {
         Some(spec) => {
-            let o = finish_sweep(spec, &out.join("clay"), clay_res)?;
+            let o = finish_sweep(spec, sweep_out("clay").as_deref(), clay_res)?;
             let mut c = clay_study(&o.points, &o.stats, &o.table);
             files::figures::clay_figure(&figs.join("fig7_clay_fraction.png"), &c)
                 .map_err(study_error)?;
-            c.figure = Some("figures/fig7_clay_fraction.png".into());
+            c.figure = Some(format!("{fig_rel}/fig7_clay_fraction.png"));
             Some(c)
         }
         None => None,
     };
     let grain_study = match &grains {
         Some(spec) => {
-            let o = finish_sweep(spec, &out.join("grains"), grain_res)?;
+            let o = finish_sweep(spec, sweep_out("grains").as_deref(), grain_res)?;
             let mut g = grain_study(&o.points, &o.stats, &o.table);
             files::figures::grain_figure(&figs.join("fig12_grain_size.png"), &g)
                 .map_err(study_error)?;
-            g.figure = Some("figures/fig12_grain_size.png".into());
+            g.figure = Some(format!("{fig_rel}/fig12_grain_size.png"));
             Some(g)
         }
         None => None,
     };
     let mut figures = Vec::new();
-    if let Some(j) = t1_jobs.first() {
+    if let (Some(j), Some(Some(_))) = (t1_jobs.first(), t1_res.first()) {
         let rel = j.dir.strip_prefix(&out).unwrap_or(&j.dir).to_path_buf();
         for f in run_figures(&j.dir) {
             figures.push((
@@ -236,11 +282,19 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     } else {
         "The paper's 50 × 100 mm specimen.".to_string()
     };
+    let mut notes = Vec::new();
+    if !args.set.is_empty() {
+        notes.push(format!(
+            "Every run applies these overrides to the material: {}.",
+            args.set.join(", ")
+        ));
+    }
     let data = ReproduceData {
         scale: scale.name().into(),
         scale_note: specimen,
         seeds: seeds.clone(),
         runs: results.len(),
+        missing: missing.iter().map(|m| m.to_string()).collect(),
         wall_seconds: started.elapsed().as_secs_f64(),
         workers: rayon::current_num_threads().min(jobs.len().max(1)),
         version: version().into(),
@@ -248,8 +302,9 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         clay: clay_study,
         grains: grain_study,
         figures,
-        notes: vec![
-            format!(
+        notes: notes
+            .into_iter()
+            .chain([format!(
                 "The lab runs took {:.1} min of compute in total (the sum of each run's wall time, runs finished earlier included); this invocation took {:.1} min.",
                 compute_seconds / 60.0,
                 started.elapsed().as_secs_f64() / 60.0
@@ -264,11 +319,11 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 paper::GRAIN_UCS_RANGE_MPA.1,
                 paper::GRAIN_INTER_SHARE_PCT.0,
                 paper::GRAIN_INTER_SHARE_PCT.1
-            ),
-        ],
+            )])
+            .collect(),
     };
     let doc = reproduce_document(&data);
-    files::report::write_report(&out, "report", &doc).map_err(study_error)?;
+    files::report::write_report(&out, stem, &doc).map_err(study_error)?;
     if !args.quiet {
         let at = doc.blocks.iter().position(
             |b| matches!(b, gbdem_studies::report::Block::Heading(_, t) if t == "Verdicts"),
@@ -280,8 +335,15 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 eprintln!("- {i}");
             }
         }
+        if partial {
+            eprintln!(
+                "{} of {} runs missing (not run yet)",
+                missing.len(),
+                results.len()
+            );
+        }
         eprintln!(
-            "→ {}/report.md and report.html ({:.1} min)",
+            "→ {}/{stem}.md and {stem}.html ({:.1} min)",
             out.display(),
             started.elapsed().as_secs_f64() / 60.0
         );

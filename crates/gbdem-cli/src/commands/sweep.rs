@@ -150,14 +150,22 @@ impl Job {
         Ok(())
     }
 
+    /// The result of the run if it has finished (read back; nothing runs), `None` if not.
+    pub fn finished(&self) -> Result<Option<JobResult>> {
+        if !self.done_file().exists() {
+            return Ok(None);
+        }
+        self.check_folder()?;
+        Ok(Some(JobResult {
+            summary: read_summary(&self.summary_dir())?,
+            earlier: true,
+        }))
+    }
+
     /// Run (or resume, or read back) the job in the current rayon pool.
     fn execute(&self) -> Result<JobResult> {
-        if self.done_file().exists() {
-            self.check_folder()?;
-            return Ok(JobResult {
-                summary: read_summary(&self.summary_dir())?,
-                earlier: true,
-            });
+        if let Some(done) = self.finished()? {
+            return Ok(done);
         }
         self.check_folder()?;
         let resume = self.dir.join("run.json").exists();
@@ -359,18 +367,23 @@ pub fn validate_jobs(jobs: &[Job]) -> Result<()> {
     Ok(())
 }
 
-/// Reduce a sweep's results and write its files into `out`.
+/// Reduce a sweep's results (one per case, in case order; `None` for a case not run yet,
+/// which counts as a row without values) and, if `out` is given, write its files there.
 pub fn finish_sweep(
     spec: &gbdem_studies::spec::SweepSpec,
-    out: &Path,
-    results: &[JobResult],
+    out: Option<&Path>,
+    results: &[Option<JobResult>],
 ) -> Result<SweepOutcome> {
     use gbdem_studies::{aggregate, files, fits, flatten};
     let points = spec.points();
     let cases = spec.cases();
     let records: Vec<Vec<(String, f64)>> = results
         .iter()
-        .map(|r| flatten::flatten(&r.summary))
+        .map(|r| {
+            r.as_ref()
+                .map(|r| flatten::flatten(&r.summary))
+                .unwrap_or_default()
+        })
         .collect();
     let table = flatten::Table::from_records(&records);
     let owners: Vec<usize> = cases.iter().map(|c| c.point).collect();
@@ -383,11 +396,14 @@ pub fn finish_sweep(
         spec.fit.against,
         spec.fit.degree,
     );
-    files::sweep::write_sweep_csv(&out.join("sweep.csv"), spec, &points, &cases, &table)
-        .map_err(study_error)?;
-    files::sweep::write_points_csv(&out.join("points.csv"), spec, &points, &stats, &table)
-        .map_err(study_error)?;
-    let figures = files::sweep::write_fits(out, spec, &fits).map_err(study_error)?;
+    let mut figures = Vec::new();
+    if let Some(out) = out {
+        files::sweep::write_sweep_csv(&out.join("sweep.csv"), spec, &points, &cases, &table)
+            .map_err(study_error)?;
+        files::sweep::write_points_csv(&out.join("points.csv"), spec, &points, &stats, &table)
+            .map_err(study_error)?;
+        figures = files::sweep::write_fits(out, spec, &fits).map_err(study_error)?;
+    }
     Ok(SweepOutcome {
         points,
         table,
@@ -422,7 +438,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         );
     }
     let results = run_jobs(&jobs, args.quiet)?;
-    let outcome = finish_sweep(&spec, &out, &results)?;
+    let results: Vec<Option<JobResult>> = results.into_iter().map(Some).collect();
+    let outcome = finish_sweep(&spec, Some(&out), &results)?;
     if !args.quiet {
         let col = spec.test.strength_column();
         for (p, s) in outcome.points.iter().zip(&outcome.stats) {

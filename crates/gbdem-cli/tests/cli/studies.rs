@@ -11,6 +11,11 @@
 //!   within 10 %, and a re-run must replay every evaluation from the cache with the same
 //!   result. Run it with
 //!   `cargo test --release -p gbdem-cli -- --ignored synthetic_calibration --nocapture`.
+//! * `report_only_reports_the_finished_runs_and_runs_nothing`: a one-seed Table-1
+//!   reproduction on a 12 × 24 mm cylinder (UCS, Brazilian, one triaxial to 1 % strain) writes
+//!   `report.md`; with one run folder removed, `reproduce --report-only` writes
+//!   `report-partial.md` naming that run, runs nothing and leaves `report.md` alone; on a
+//!   folder without a reproduction it is an input error (exit code 2).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -19,7 +24,7 @@ use std::time::{Duration, Instant};
 use gbdem_studies::calibrate::CalSpec;
 use gbdem_studies::files::load_material;
 
-use super::{gbdem, temp_dir};
+use super::{gbdem, stderr, temp_dir};
 
 const SMALL: &str = r#"["specimen.quick.diameter_mm=12", "specimen.quick.height_mm=24"]"#;
 
@@ -316,5 +321,78 @@ fn interrupted_sweep_skips_finished_cases() {
         );
         assert_eq!(a["cracks"], b["cracks"]);
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn report_only_reports_the_finished_runs_and_runs_nothing() {
+    let dir = temp_dir("report-only");
+    let out = dir.join("repro");
+    let reproduce = |extra: &[&str]| {
+        let mut c = gbdem();
+        c.args([
+            "--threads",
+            "2",
+            "reproduce",
+            "--scale",
+            "quick",
+            "--seeds",
+            "1",
+        ])
+        .args(["--only", "table1", "--quiet", "--out"])
+        .arg(&out);
+        for s in [
+            "specimen.quick.diameter_mm=12",
+            "specimen.quick.height_mm=24",
+            "specimen.brazilian.quick_diameter_mm=12",
+            "specimen.brazilian.quick_thickness_mm=6",
+            "loading.confinement_mpa=[1.0]",
+            "loading.max_axial_strain=0.01",
+        ] {
+            c.args(["--set", s]);
+        }
+        c.args(extra).output().unwrap()
+    };
+    let none = reproduce(&["--report-only"]);
+    assert_eq!(none.status.code(), Some(2), "{}", stderr(&none));
+    assert!(
+        stderr(&none).contains("no reproduction here (no reproduce.json)"),
+        "{}",
+        stderr(&none)
+    );
+    assert!(!out.exists(), "--report-only made the output folder");
+
+    let full = reproduce(&[]);
+    assert!(full.status.success(), "{}", stderr(&full));
+    let report = out.join("report.md");
+    let md = std::fs::read_to_string(&report).unwrap();
+    assert!(md.contains("3 lab runs; wall time"), "{md}");
+    assert!(!md.contains("Partial report"), "{md}");
+    assert!(
+        md.contains("specimen.quick.diameter_mm=12"),
+        "the overrides are not in the report:\n{md}"
+    );
+    let stamp = mtime(&report);
+
+    let tri = out.join("table1/seed1/triaxial_1mpa");
+    std::fs::remove_dir_all(&tri).unwrap();
+    let partial = reproduce(&["--report-only"]);
+    assert!(partial.status.success(), "{}", stderr(&partial));
+    assert!(!tri.exists(), "--report-only ran the missing case");
+    assert_eq!(mtime(&report), stamp, "--report-only rewrote report.md");
+    let md = std::fs::read_to_string(out.join("report-partial.md")).unwrap();
+    assert!(
+        md.contains("## Partial report: 2 of 3 lab runs finished"),
+        "{md}"
+    );
+    assert!(
+        md.contains("Not finished: table1 (1): seed1/triaxial_1mpa."),
+        "{md}"
+    );
+    // the UCS and Brazilian numbers are there, c and φ (triaxial) are not
+    let ucs_row = md.lines().find(|l| l.starts_with("| UCS (MPa) |")).unwrap();
+    assert!(!ucs_row.starts_with("| UCS (MPa) | – |"), "{md}");
+    assert!(md.contains("| Cohesion c (MPa) | – |"), "{md}");
+    assert!(out.join("report-partial.html").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

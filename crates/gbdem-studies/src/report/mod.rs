@@ -116,6 +116,8 @@ pub struct TrendVerdict {
     pub slope: f64,
     /// Whether |last − first| is below the combined scatter over seeds of the two ends.
     pub within_scatter: bool,
+    /// Points with a value (a trend needs two at distinct swept values).
+    pub points: usize,
 }
 
 impl TrendVerdict {
@@ -124,9 +126,26 @@ impl TrendVerdict {
         self.observed == Some(self.expected)
     }
 
-    /// "matches the paper's direction" or "does not match the paper's direction".
+    /// Whether there were points enough (two at distinct swept values) for a slope.
+    pub fn has_slope(&self) -> bool {
+        !self.slope.is_nan()
+    }
+
+    /// `detail()` if there is a slope, else nothing (a sentence then skips the numbers).
+    pub fn detail(&self, detail: impl FnOnce() -> String) -> String {
+        if self.has_slope() {
+            detail()
+        } else {
+            String::new()
+        }
+    }
+
+    /// "matches the paper's direction", "does not match the paper's direction", or (fewer
+    /// than two points) "cannot be compared with the paper's direction".
     pub fn phrase(&self) -> &'static str {
-        if self.matches() {
+        if !self.has_slope() {
+            "cannot be compared with the paper's direction"
+        } else if self.matches() {
             "matches the paper's direction"
         } else {
             "does not match the paper's direction"
@@ -137,6 +156,12 @@ impl TrendVerdict {
     pub fn observed_words(&self) -> String {
         let d = match self.observed {
             Some(d) => d.word().to_string(),
+            None if !self.has_slope() => {
+                return format!(
+                    "has too few points for a trend ({} with a value)",
+                    self.points
+                );
+            }
             None => "shows no clear direction".into(),
         };
         if self.within_scatter {
@@ -165,6 +190,7 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         last: pts.last().map_or(f64::NAN, |p| p.1),
         slope: f64::NAN,
         within_scatter: false,
+        points: pts.len(),
     };
     if pts.len() < 2 {
         return none;
@@ -196,6 +222,7 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         last: l.1,
         slope,
         within_scatter: change.abs() < scatter,
+        points: pts.len(),
     }
 }
 
@@ -244,9 +271,15 @@ mod tests {
         );
         assert!(t.matches() && t.within_scatter);
         assert!(t.observed_words().contains("within the scatter"));
+        let one = trend(&[1.0, 2.0], &[1.0, f64::NAN], &[0.0, 0.0], Direction::Rises);
+        assert_eq!((one.observed, one.points), (None, 1));
         assert_eq!(
-            trend(&[1.0], &[1.0], &[0.0], Direction::Rises).observed,
-            None
+            one.observed_words(),
+            "has too few points for a trend (1 with a value)"
+        );
+        assert_eq!(
+            one.phrase(),
+            "cannot be compared with the paper's direction"
         );
     }
 }

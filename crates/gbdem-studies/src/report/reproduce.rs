@@ -79,9 +79,12 @@ pub struct ReproduceData {
     pub scale_note: String,
     /// Seeds per point.
     pub seeds: Vec<u64>,
-    /// Lab runs made for the report.
+    /// Lab runs of the reproduction (finished or not).
     pub runs: usize,
-    /// Wall time of the whole reproduction (s), including runs finished earlier.
+    /// Labels of the runs not finished yet (empty for the final report; otherwise the report
+    /// is a partial one and says so first).
+    pub missing: Vec<String>,
+    /// Wall time of this invocation (s), runs finished earlier not counted.
     pub wall_seconds: f64,
     /// Parallel workers.
     pub workers: usize,
@@ -126,15 +129,33 @@ fn ends(x: &[f64], s: &Series) -> (f64, f64) {
 pub fn reproduce_document(d: &ReproduceData) -> Document {
     let mut b = Vec::new();
     let seeds: Vec<String> = d.seeds.iter().map(u64::to_string).collect();
+    let finished = d.runs - d.missing.len().min(d.runs);
+    if !d.missing.is_empty() {
+        b.push(Block::Heading(
+            2,
+            format!("Partial report: {finished} of {} lab runs finished", d.runs),
+        ));
+        b.push(Block::Para(format!(
+            "The numbers below come from the finished runs alone (a mean over fewer seeds, a trend or fit over fewer points) and will change as the others finish; running the same `gbdem reproduce` command again completes the reproduction and writes report.md. Not finished: {}.",
+            missing_summary(&d.missing)
+        )));
+    }
+    let runs = if d.missing.is_empty() {
+        format!(
+            "{} lab runs; wall time {:.1} min with {} parallel worker(s), 1 thread each",
+            d.runs,
+            d.wall_seconds / 60.0,
+            d.workers
+        )
+    } else {
+        format!("{finished} of {} lab runs finished", d.runs)
+    };
     b.push(Block::Para(format!(
-        "Scale: {}. {} Seeds per point: {} ({} seeds). {} lab runs; wall time {:.1} min with {} parallel worker(s), 1 thread each; gbdem {}.",
+        "Scale: {}. {} Seeds per point: {} ({} seeds). {runs}; gbdem {}.",
         d.scale,
         d.scale_note,
         seeds.join(", "),
         d.seeds.len(),
-        d.runs,
-        d.wall_seconds / 60.0,
-        d.workers,
         d.version
     )));
     b.push(Block::Para(
@@ -147,13 +168,16 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         let t = trend(&c.h, &c.peak.mean, &c.peak.std, Direction::Falls);
         let (p0, p1) = paper::CLAY_PEAK_ENDS_MPA;
         verdicts.push(format!(
-            "UCS against clay fraction ({}–{}): gbdem {} from {} to {} MPa ({}), which {} (paper: falls from {p0} to {p1} MPa, {}).",
+            "UCS against clay fraction ({}–{}): gbdem {}{}, which {} (paper: falls from {p0} to {p1} MPa, {}).",
             fixed(c.h.first().copied().unwrap_or(f64::NAN), 2),
             fixed(c.h.last().copied().unwrap_or(f64::NAN), 2),
             t.observed_words(),
-            fixed(t.first, 2),
-            fixed(t.last, 2),
-            pct(diff_pct(t.last, t.first)),
+            t.detail(|| format!(
+                " from {} to {} MPa ({})",
+                fixed(t.first, 2),
+                fixed(t.last, 2),
+                pct(diff_pct(t.last, t.first))
+            )),
             t.phrase(),
             pct(diff_pct(p1, p0))
         ));
@@ -170,12 +194,11 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
             Direction::Rises,
         );
         verdicts.push(format!(
-            "Inter-grain share of cracks as the grains get smaller (grain count {} → {}): gbdem {} from {} % to {} %, which {} (paper: rises from {} % to {} %).",
+            "Inter-grain share of cracks as the grains get smaller (grain count {} → {}): gbdem {}{}, which {} (paper: rises from {} % to {} %).",
             fixed(g.paper_counts.iter().copied().fold(f64::INFINITY, f64::min), 0),
             fixed(g.paper_counts.iter().copied().fold(f64::NEG_INFINITY, f64::max), 0),
             t.observed_words(),
-            fixed(t.first, 1),
-            fixed(t.last, 1),
+            t.detail(|| format!(" from {} % to {} %", fixed(t.first, 1), fixed(t.last, 1))),
             t.phrase(),
             paper::GRAIN_INTER_SHARE_PCT.0,
             paper::GRAIN_INTER_SHARE_PCT.1
@@ -338,7 +361,7 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         }
     }
     let mut notes = vec![
-        "Trend rule: the direction is the sign of the least-squares slope of the per-point means, confirmed by the end points; when slope and end points disagree the trend has no clear direction and does not match. A change smaller than the combined scatter over seeds of the two end points is flagged.".to_string(),
+        "Trend rule: the direction is the sign of the least-squares slope of the per-point means, confirmed by the end points; when slope and end points disagree the trend has no clear direction and does not match; with fewer than two points it cannot be compared. A change smaller than the combined scatter over seeds of the two end points is flagged.".to_string(),
         "Fits are least-squares polynomials through the per-point means (R² of the means, as for the paper's Eqs. 1–3).".to_string(),
     ];
     notes.extend(d.notes.iter().cloned());
@@ -348,6 +371,24 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         title: "gbdem reproduction of Wang et al. (2025): PFC-GBM mudstone".into(),
         blocks: b,
     }
+}
+
+/// The missing runs grouped by study (the first part of their labels): `table1 (2): seed2/ucs,
+/// seed3/ucs; clay (15): …`.
+fn missing_summary(labels: &[String]) -> String {
+    let mut groups: Vec<(&str, Vec<&str>)> = Vec::new();
+    for l in labels {
+        let (group, rest) = l.split_once('/').unwrap_or((l.as_str(), ""));
+        match groups.iter_mut().find(|(g, _)| *g == group) {
+            Some((_, v)) => v.push(rest),
+            None => groups.push((group, vec![rest])),
+        }
+    }
+    groups
+        .iter()
+        .map(|(g, v)| format!("{g} ({}): {}", v.len(), v.join(", ")))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn short(p: Property) -> &'static str {
@@ -444,11 +485,10 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
     {
         let t = trend(&c.h, &s.mean, &s.std, expected);
         items.push(format!(
-            "{} against h: gbdem {} ({} → {} MPa), which {} (paper: {}).",
+            "{} against h: gbdem {}{}, which {} (paper: {}).",
             names[k],
             t.observed_words(),
-            fixed(t.first, 2),
-            fixed(t.last, 2),
+            t.detail(|| format!(" ({} → {} MPa)", fixed(t.first, 2), fixed(t.last, 2))),
             t.phrase(),
             expected.word()
         ));
@@ -587,27 +627,35 @@ fn grain_section(g: &GrainStudy, b: &mut Vec<Block>) {
     let paper_spread = (pmax - pmin) / ((pmax + pmin) / 2.0) * 100.0;
     b.push(Block::List(vec![
         format!(
-            "Inter-grain share as the grains get smaller (more grains): gbdem {} ({} % at {} grains → {} % at {} grains), which {} (paper: rises from {} % at {} to {} % at {} grains; the paper gives only these two ends).",
+            "Inter-grain share as the grains get smaller (more grains): gbdem {}{}, which {} (paper: rises from {} % at {} to {} % at {} grains; the paper gives only these two ends).",
             t.observed_words(),
-            fixed(t.first, 1),
-            fixed(lo_count, 0),
-            fixed(t.last, 1),
-            fixed(hi_count, 0),
+            t.detail(|| format!(
+                " ({} % at {} grains → {} % at {} grains)",
+                fixed(t.first, 1),
+                fixed(lo_count, 0),
+                fixed(t.last, 1),
+                fixed(hi_count, 0)
+            )),
             t.phrase(),
             paper::GRAIN_INTER_SHARE_PCT.0,
             fixed(lo_count, 0),
             paper::GRAIN_INTER_SHARE_PCT.1,
             fixed(hi_count, 0)
         ),
-        format!(
-            "UCS over the sweep: gbdem {}–{} MPa (spread {} of the mean); paper {pmin}–{pmax} MPa (spread {:.1} %). gbdem's UCS {} insensitive to the grain size as the paper's is (spread within 15 %: {}).",
-            fixed(umin, 2),
-            fixed(umax, 2),
-            if spread.is_finite() { format!("{spread:.1} %") } else { "–".into() },
-            paper_spread,
-            if spread.is_finite() && spread <= 15.0 { "is" } else { "is not" },
-            if spread.is_finite() && spread <= 15.0 { "yes" } else { "no" }
-        ),
+        if finite.len() < 2 {
+            format!(
+                "UCS over the sweep: gbdem has {} point(s) with a UCS, too few for a spread; paper {pmin}–{pmax} MPa (spread {paper_spread:.1} %).",
+                finite.len()
+            )
+        } else {
+            format!(
+                "UCS over the sweep: gbdem {}–{} MPa (spread {spread:.1} % of the mean); paper {pmin}–{pmax} MPa (spread {paper_spread:.1} %). gbdem's UCS {} insensitive to the grain size as the paper's is (spread within 15 %: {}).",
+                fixed(umin, 2),
+                fixed(umax, 2),
+                if spread <= 15.0 { "is" } else { "is not" },
+                if spread <= 15.0 { "yes" } else { "no" }
+            )
+        },
     ]));
     if g.counts != g.paper_counts {
         let pairs: Vec<String> = g
@@ -657,6 +705,7 @@ mod tests {
             scale_note: "Small specimen.".into(),
             seeds: vec![1, 2, 3],
             runs: 48,
+            missing: vec![],
             wall_seconds: 600.0,
             workers: 2,
             version: "0.1.0".into(),
@@ -708,6 +757,34 @@ mod tests {
             figures: vec![],
             notes: vec![],
         }
+    }
+
+    #[test]
+    fn a_partial_report_says_so_first_and_names_the_missing_runs() {
+        let mut d = data(
+            &[11.9, 11.0, 10.2, 9.6, 9.1],
+            &[0.52, 0.5, 0.45, 0.4, 0.33, 0.26],
+        );
+        let full = super::super::to_markdown(&reproduce_document(&d));
+        assert!(!full.contains("Partial report"), "{full}");
+        assert!(full.contains("48 lab runs; wall time 10.0 min"), "{full}");
+        d.missing = vec![
+            "table1/seed2/ucs".into(),
+            "clay/minerals.clay.fraction=0.3/seed1".into(),
+            "table1/seed3/triaxial_4mpa".into(),
+        ];
+        let md = super::super::to_markdown(&reproduce_document(&d));
+        let head = md.find("Partial report: 45 of 48 lab runs finished");
+        assert!(
+            head.is_some_and(|i| i < md.find("Verdicts").unwrap()),
+            "{md}"
+        );
+        assert!(
+            md.contains("Not finished: table1 (2): seed2/ucs, seed3/triaxial_4mpa; clay (1): minerals.clay.fraction=0.3/seed1."),
+            "{md}"
+        );
+        assert!(md.contains("45 of 48 lab runs finished; gbdem"), "{md}");
+        assert!(!md.contains("wall time 10.0 min"), "{md}");
     }
 
     #[test]
