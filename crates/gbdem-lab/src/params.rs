@@ -35,7 +35,7 @@ pub struct LoadingParams {
     /// Closing speed of each platen (m/s).
     pub platen_speed: f64,
     /// The test stops once the stress has fallen below this fraction of the peak after the
-    /// peak (0–1).
+    /// peak (0–1), if a crack formed since the peak.
     pub post_peak_fraction: f64,
     /// The test stops at this axial strain at the latest.
     pub max_axial_strain: f64,

@@ -8,7 +8,8 @@
 //! Phases: UCS and Brazilian relax after the lateral walls are removed, then load; the triaxial
 //! test first servo-controls the platens and the lateral wall to the confining stress, then
 //! loads with the lateral servo kept on. Loading stops when the stress has fallen below
-//! `post_peak_fraction` × peak after the peak, or at `max_axial_strain`.
+//! `post_peak_fraction` × peak after the peak with at least one crack since the peak (a drop
+//! without one is a rearrangement, not failure), or at `max_axial_strain`.
 
 use gbdem_engine::{LinearMaterial, Vec3, Wall, WallServo, WallShape, World};
 use gbdem_specimen::gbm::GrainMap;
@@ -476,9 +477,16 @@ impl LabRun {
                         };
                     }
                     let since = self.world.step_count() - self.load_start_step;
+                    // a drop with no crack since the peak is a rearrangement (seating, a
+                    // contact letting go), not failure: keep loading
+                    let cracked_since_peak = self
+                        .cracks
+                        .last()
+                        .is_some_and(|c| c.event.step >= self.peak.step);
                     let stop = if self.peak.stress > 0.0
                         && a.strain > self.peak.strain
                         && a.stress < self.params.post_peak_fraction * self.peak.stress
+                        && cracked_since_peak
                     {
                         Some(StopReason::PostPeak)
                     } else if a.strain >= self.params.max_axial_strain {

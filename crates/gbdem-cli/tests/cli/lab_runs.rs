@@ -168,3 +168,33 @@ fn elastic_moduli_do_not_depend_on_the_platen_speed() {
     assert!(((e1 - e2) / e2).abs() < 0.02, "E {e1} vs {e2}");
     assert!(((n1 - n2) / n2).abs() < 0.02, "ν {n1} vs {n2}");
 }
+
+/// A 12 × 6 mm disc (238 particles, seed 1) whose load first drops by more than 30 % when a
+/// platen contact lets go, before any bond has broken: that drop must not end the test as
+/// "post-peak" (before the rule it stopped there with 0 cracks and 0.031 MPa).
+#[test]
+fn a_drop_without_a_crack_does_not_end_a_test() {
+    let dir = temp_dir("crack-free-drop");
+    let out = dir.join("disc");
+    let o = gbdem()
+        .args([
+            "--threads",
+            "1",
+            "brazilian",
+            "--quick",
+            "--quiet",
+            "--seed",
+            "1",
+        ])
+        .args(["--set", "specimen.brazilian.quick_diameter_mm=12"])
+        .args(["--set", "specimen.brazilian.quick_thickness_mm=6"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&out.join("summary.json"));
+    assert_eq!(s["stop_reason"], "PostPeak", "{s}");
+    assert!(s["cracks"]["total"].as_u64().unwrap() >= 1, "{s}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
