@@ -224,8 +224,9 @@ pub fn digest(s: &Value) -> String {
 }
 
 /// Run the jobs on `rayon::current_num_threads()` workers (one case each at a time, each in
-/// a one-thread pool); results in job order. Progress: one line per finished job on stderr
-/// unless `quiet`. The first error stops the dispatch of new jobs and is returned once the
+/// a one-thread pool); results in job order. Progress unless `quiet`: one line per finished
+/// job on stderr, and on a terminal a bar per running case (step, strain, stress, cracks,
+/// ETA) under a count of finished cases. The first error stops the dispatch of new jobs and is returned once the
 /// running ones have stopped.
 pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
     let workers = rayon::current_num_threads().clamp(1, jobs.len().max(1));
@@ -235,6 +236,26 @@ pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
     let results: Mutex<Vec<Option<Result<JobResult>>>> =
         Mutex::new((0..jobs.len()).map(|_| None).collect());
     let n = jobs.len();
+    // on a terminal: a line of finished cases and one bar per running case
+    let display = crate::progress::visible(quiet).then(|| {
+        let multi = indicatif::MultiProgress::new();
+        let overall = multi.add(indicatif::ProgressBar::new(n as u64));
+        overall.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix:>10} [{elapsed_precise}] {pos}/{len} cases finished",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        overall.set_prefix("cases");
+        overall.enable_steady_tick(std::time::Duration::from_millis(1000));
+        (multi, overall)
+    });
+    let say = |line: String| match &display {
+        Some((multi, _)) => {
+            let _ = multi.println(line);
+        }
+        None => eprintln!("{line}"),
+    };
     std::thread::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|| {
@@ -262,11 +283,19 @@ pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
                     let job = &jobs[i];
                     let t = Instant::now();
                     let r = pool
-                        .install(|| job.execute())
+                        .install(|| match &display {
+                            Some((multi, _)) => {
+                                crate::progress::with_case(multi, &job.label, || job.execute())
+                            }
+                            None => job.execute(),
+                        })
                         .with_context(|| format!("case {}", job.label));
                     let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    if let Some((_, overall)) = &display {
+                        overall.set_position(k as u64);
+                    }
                     match &r {
-                        Ok(res) if !quiet => eprintln!(
+                        Ok(res) if !quiet => say(format!(
                             "[{k}/{n}] {}: {}{}",
                             job.label,
                             digest(&res.summary),
@@ -275,7 +304,7 @@ pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
                             } else {
                                 format!(" ({:.0} s here)", t.elapsed().as_secs_f64())
                             }
-                        ),
+                        )),
                         Ok(_) => {}
                         Err(_) => stop.store(true, Ordering::SeqCst),
                     }
@@ -286,6 +315,9 @@ pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
             });
         }
     });
+    if let Some((_, overall)) = &display {
+        overall.finish_and_clear();
+    }
     let results = results
         .into_inner()
         .map_err(|_| anyhow::anyhow!("a worker panicked"))?;
