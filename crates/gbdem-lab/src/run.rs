@@ -8,8 +8,9 @@
 //! Phases: UCS and Brazilian relax after the lateral walls are removed, then load; the triaxial
 //! test first servo-controls the platens and the lateral wall to the confining stress, then
 //! loads with the lateral servo kept on. Loading stops when the stress has fallen below
-//! `post_peak_fraction` × peak after the peak with at least one crack since the peak (a drop
-//! without one is a rearrangement, not failure), or at `max_axial_strain`.
+//! `post_peak_fraction` × peak after the peak, if that drop is failure (a crack since the
+//! peak, and cracks during loading of at least [`FAILURE_CRACK_FRACTION`] of the bonds; a
+//! drop without them is the specimen settling), or at `max_axial_strain`.
 
 use gbdem_engine::{LinearMaterial, Vec3, Wall, WallServo, WallShape, World};
 use gbdem_specimen::gbm::GrainMap;
@@ -21,6 +22,11 @@ use crate::cracks::{CrackCounts, CrackRecord};
 use crate::error::LabError;
 use crate::measure::{Gauges, plane_position};
 use crate::params::{LoadingParams, TestKind};
+
+/// Cracks during loading, as a fraction of the bonds at its start, without which a post-peak
+/// drop is not taken for failure (0.5 %: a full-size UCS run stops at about 10 %, a
+/// Brazilian disc splitting along its loaded diameter breaks 1–4 % of its bonds).
+pub const FAILURE_CRACK_FRACTION: f64 = 0.005;
 
 /// One row of the test history (SI, compression positive).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -420,6 +426,26 @@ impl LabRun {
         self.history.push(self.history_row());
     }
 
+    /// Whether a drop of the stress below the post-peak fraction is failure: a crack formed
+    /// since the peak, and the cracks since loading began are at least
+    /// [`FAILURE_CRACK_FRACTION`] of the bonds at its start. A drop without them is the
+    /// specimen settling (seating on the platens, a contact letting go, a few bonds with
+    /// locked-in force breaking at a small load), and loading goes on.
+    fn drop_is_failure(&self) -> bool {
+        if self
+            .cracks
+            .last()
+            .is_none_or(|c| c.event.step < self.peak.step)
+        {
+            return false;
+        }
+        let before_loading = self
+            .cracks
+            .partition_point(|c| c.event.step <= self.load_start_step);
+        let loading = self.cracks.len() - before_loading;
+        loading as f64 >= FAILURE_CRACK_FRACTION * self.bonds_at_start as f64
+    }
+
     /// Run at most `budget` steps (fewer when the run finishes). Returns whether it finished.
     pub fn advance(&mut self, budget: u64) -> Result<bool, LabError> {
         let mut left = budget;
@@ -477,16 +503,10 @@ impl LabRun {
                         };
                     }
                     let since = self.world.step_count() - self.load_start_step;
-                    // a drop with no crack since the peak is a rearrangement (seating, a
-                    // contact letting go), not failure: keep loading
-                    let cracked_since_peak = self
-                        .cracks
-                        .last()
-                        .is_some_and(|c| c.event.step >= self.peak.step);
                     let stop = if self.peak.stress > 0.0
                         && a.strain > self.peak.strain
                         && a.stress < self.params.post_peak_fraction * self.peak.stress
-                        && cracked_since_peak
+                        && self.drop_is_failure()
                     {
                         Some(StopReason::PostPeak)
                     } else if a.strain >= self.params.max_axial_strain {

@@ -169,12 +169,14 @@ fn elastic_moduli_do_not_depend_on_the_platen_speed() {
     assert!(((n1 - n2) / n2).abs() < 0.02, "ν {n1} vs {n2}");
 }
 
-/// A 12 × 6 mm disc (238 particles, seed 1) whose load first drops by more than 30 % when a
-/// platen contact lets go, before any bond has broken: that drop must not end the test as
-/// "post-peak" (before the rule it stopped there with 0 cracks and 0.031 MPa).
+/// A 12 × 6 mm disc (238 particles, 478 bonds, seed 1) whose load first drops by more than
+/// 30 % twice before it fails: when a platen contact lets go (no crack; the test used to stop
+/// there at 0.031 MPa) and when its first bond breaks (one crack; it used to stop there at
+/// 0.105 MPa). Neither drop is failure: the test must go on to the disc's splitting, at
+/// 0.368 MPa with 21 cracks (the quick 20 mm disc of the same material splits at 0.389 MPa).
 #[test]
-fn a_drop_without_a_crack_does_not_end_a_test() {
-    let dir = temp_dir("crack-free-drop");
+fn settling_drops_do_not_end_a_test() {
+    let dir = temp_dir("settling-drop");
     let out = dir.join("disc");
     let o = gbdem()
         .args([
@@ -195,6 +197,10 @@ fn a_drop_without_a_crack_does_not_end_a_test() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s = json(&out.join("summary.json"));
     assert_eq!(s["stop_reason"], "PostPeak", "{s}");
-    assert!(s["cracks"]["total"].as_u64().unwrap() >= 1, "{s}");
+    let cracks = s["cracks"]["total"].as_u64().unwrap() as f64;
+    let bonds = s["bonds_at_start"].as_u64().unwrap() as f64;
+    assert!(cracks >= 0.005 * bonds, "{s}");
+    let ts = s["tensile_strength_mpa"].as_f64().unwrap();
+    assert!(ts > 0.25 && ts < 0.5, "tensile strength {ts} MPa");
     let _ = std::fs::remove_dir_all(&dir);
 }
