@@ -9,7 +9,7 @@ use std::cell::RefCell;
 use std::io::IsTerminal;
 use std::time::Duration;
 
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressFinish, ProgressStyle};
 
 /// Whether progress is shown: not `quiet` and stderr is a terminal.
 pub fn visible(quiet: bool) -> bool {
@@ -28,9 +28,24 @@ thread_local! {
 }
 
 /// Run `f` on this thread with the bars of its lab runs added to `multi`, prefixed `label`.
+/// Puts the previous case back (and clears a "preparing" line still shown) when dropped, so
+/// an early return or a panic in the case leaves nothing behind.
+struct Restore(Option<Case>);
+
+impl Drop for Restore {
+    fn drop(&mut self) {
+        if let Some(Case {
+            waiting: Some(w), ..
+        }) = CASE.with(|c| c.replace(self.0.take()))
+        {
+            w.finish_and_clear();
+        }
+    }
+}
+
 /// Until the first lab bar, the case shows a "preparing" line.
 pub fn with_case<R>(multi: &MultiProgress, label: &str, f: impl FnOnce() -> R) -> R {
-    let waiting = multi.add(ProgressBar::new_spinner());
+    let waiting = multi.add(ProgressBar::new_spinner().with_finish(ProgressFinish::AndClear));
     waiting.set_style(
         ProgressStyle::with_template("{prefix:>10} [{elapsed_precise}] {spinner} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
@@ -45,18 +60,13 @@ pub fn with_case<R>(multi: &MultiProgress, label: &str, f: impl FnOnce() -> R) -
             waiting: Some(waiting),
         }))
     });
-    let r = f();
-    if let Some(Case {
-        waiting: Some(w), ..
-    }) = CASE.with(|c| c.replace(previous))
-    {
-        w.finish_and_clear();
-    }
-    r
+    let _restore = Restore(previous);
+    f()
 }
 
+/// A bar that clears itself when dropped unfinished (a run that ends in an error).
 fn styled(len: u64, prefix: &str) -> ProgressBar {
-    let pb = ProgressBar::new(len);
+    let pb = ProgressBar::new(len).with_finish(ProgressFinish::AndClear);
     pb.set_style(
         ProgressStyle::with_template("{prefix:>10} [{elapsed_precise}] {wide_bar} {msg} ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),

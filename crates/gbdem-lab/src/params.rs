@@ -35,7 +35,8 @@ pub struct LoadingParams {
     /// Closing speed of each platen (m/s).
     pub platen_speed: f64,
     /// The test stops once the stress has fallen below this fraction of the peak after the
-    /// peak (0–1), if a crack formed since the peak.
+    /// peak (0–1), if the drop is failure (a crack since the peak, and cracks during loading
+    /// of at least [`crate::run::FAILURE_CRACK_FRACTION`] of the bonds).
     pub post_peak_fraction: f64,
     /// The test stops at this axial strain at the latest.
     pub max_axial_strain: f64,

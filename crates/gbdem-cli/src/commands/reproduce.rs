@@ -102,6 +102,59 @@ fn run_figures(dir: &Path) -> Vec<String> {
     v
 }
 
+/// The flags that made the reproduction in `out` (from its marker), if they differ from
+/// `scale`, `seeds`, `material` and `overrides`: `--report-only` must read the same cases.
+fn marker_mismatch(
+    out: &Path,
+    scale: Scale,
+    seeds: &[u64],
+    material: &MaterialRef,
+    overrides: &[String],
+) -> Result<Option<String>> {
+    let file = out.join(MARKER);
+    let text =
+        std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
+    let m: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        input(format!(
+            "{}: not a reproduction marker: {e}",
+            file.display()
+        ))
+    })?;
+    let m_seeds: Vec<u64> = m["seeds"]
+        .as_array()
+        .map(|a| a.iter().filter_map(serde_json::Value::as_u64).collect())
+        .unwrap_or_default();
+    let m_set: Vec<String> = m["overrides"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default();
+    let m_material = m["material"].as_str().unwrap_or_default();
+    if m["scale"].as_str() == Some(scale.name())
+        && m_seeds == seeds
+        && m_material == format!("{material:?}")
+        && m_set == overrides
+    {
+        return Ok(None);
+    }
+    // the marker holds the material as `Preset("name")` or `File("path")`
+    let material_flag = match m_material.split_once("(\"") {
+        Some(("Preset", rest)) => format!("--preset {}", rest.trim_end_matches("\")")),
+        Some(("File", rest)) => format!("--config {}", rest.trim_end_matches("\")")),
+        _ => format!("material {m_material}"),
+    };
+    let mut flags = vec![
+        format!("--scale {}", m["scale"].as_str().unwrap_or("?")),
+        format!("--seeds {}", m_seeds.len()),
+        material_flag,
+    ];
+    flags.extend(m_set.iter().map(|s| format!("--set {s}")));
+    Ok(Some(flags.join(" ")))
+}
+
 /// `gbdem reproduce`.
 pub fn run(args: &ReproduceArgs) -> Result<()> {
     let started = Instant::now();
@@ -182,6 +235,12 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             return Err(input(format!(
                 "{}: no reproduction here (no {MARKER}); --report-only reports the runs of an earlier `gbdem reproduce --out {}`",
                 out.display(),
+                out.display()
+            )));
+        }
+        if let Some(flags) = marker_mismatch(&out, scale, &seeds, &material, &args.set)? {
+            return Err(input(format!(
+                "{}: this reproduction was made with {flags}; give --report-only the same flags",
                 out.display()
             )));
         }
@@ -296,6 +355,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         runs: results.len(),
         missing: missing.iter().map(|m| m.to_string()).collect(),
         wall_seconds: started.elapsed().as_secs_f64(),
+        compute_seconds,
         workers: rayon::current_num_threads().min(jobs.len().max(1)),
         version: version().into(),
         table1,
@@ -305,11 +365,6 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         notes: notes
             .into_iter()
             .chain([format!(
-                "The lab runs took {:.1} min of compute in total (the sum of each run's wall time, runs finished earlier included); this invocation took {:.1} min.",
-                compute_seconds / 60.0,
-                started.elapsed().as_secs_f64() / 60.0
-            ),
-            format!(
                 "Paper values: Table 1 (simulation and lab columns), the abstract (peak strength {}→{} MPa over h = 0.15–0.75; crack shares {} % shear and {} % inter-grain), Eqs. 1–3 as printed, and the grain-size section (UCS {}–{} MPa; inter-grain share {}→{} %).",
                 paper::CLAY_PEAK_ENDS_MPA.0,
                 paper::CLAY_PEAK_ENDS_MPA.1,
@@ -324,6 +379,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     };
     let doc = reproduce_document(&data);
     files::report::write_report(&out, stem, &doc).map_err(study_error)?;
+    if !partial {
+        // the final report replaces any partial one
+        for f in ["report-partial.md", "report-partial.html"] {
+            let _ = std::fs::remove_file(out.join(f));
+        }
+        let _ = std::fs::remove_dir_all(out.join("figures/partial"));
+    }
     if !args.quiet {
         let at = doc.blocks.iter().position(
             |b| matches!(b, gbdem_studies::report::Block::Heading(_, t) if t == "Verdicts"),
@@ -336,11 +398,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             }
         }
         if partial {
-            eprintln!(
-                "{} of {} runs missing (not run yet)",
-                missing.len(),
-                results.len()
-            );
+            eprintln!("{} of {} runs not finished", missing.len(), results.len());
         }
         eprintln!(
             "→ {}/{stem}.md and {stem}.html ({:.1} min)",

@@ -330,17 +330,9 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
     let out = dir.join("repro");
     let reproduce = |extra: &[&str]| {
         let mut c = gbdem();
-        c.args([
-            "--threads",
-            "2",
-            "reproduce",
-            "--scale",
-            "quick",
-            "--seeds",
-            "1",
-        ])
-        .args(["--only", "table1", "--quiet", "--out"])
-        .arg(&out);
+        c.args(["--threads", "2", "reproduce", "--scale", "quick"])
+            .args(["--only", "table1,clay", "--quiet", "--out"])
+            .arg(&out);
         for s in [
             "specimen.quick.diameter_mm=12",
             "specimen.quick.height_mm=24",
@@ -353,7 +345,7 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
         }
         c.args(extra).output().unwrap()
     };
-    let none = reproduce(&["--report-only"]);
+    let none = reproduce(&["--seeds", "1", "--report-only"]);
     assert_eq!(none.status.code(), Some(2), "{}", stderr(&none));
     assert!(
         stderr(&none).contains("no reproduction here (no reproduce.json)"),
@@ -362,37 +354,74 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
     );
     assert!(!out.exists(), "--report-only made the output folder");
 
-    let full = reproduce(&[]);
+    let full = reproduce(&["--seeds", "1"]);
     assert!(full.status.success(), "{}", stderr(&full));
     let report = out.join("report.md");
     let md = std::fs::read_to_string(&report).unwrap();
-    assert!(md.contains("3 lab runs; wall time"), "{md}");
+    assert!(md.contains("8 lab runs, "), "{md}");
     assert!(!md.contains("Partial report"), "{md}");
     assert!(
         md.contains("specimen.quick.diameter_mm=12"),
         "the overrides are not in the report:\n{md}"
     );
     let stamp = mtime(&report);
+    let sweep_stamp = mtime(&out.join("clay/sweep.csv"));
+
+    let other = reproduce(&["--seeds", "2", "--report-only"]);
+    assert_eq!(other.status.code(), Some(2), "{}", stderr(&other));
+    assert!(
+        stderr(&other).contains("this reproduction was made with --scale quick --seeds 1"),
+        "{}",
+        stderr(&other)
+    );
 
     let tri = out.join("table1/seed1/triaxial_1mpa");
-    std::fs::remove_dir_all(&tri).unwrap();
-    let partial = reproduce(&["--report-only"]);
+    let h75 = out.join("clay/cases/minerals.clay.fraction=0.75/seed1");
+    for d in [&tri, &h75] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+    let partial = reproduce(&["--seeds", "1", "--report-only"]);
     assert!(partial.status.success(), "{}", stderr(&partial));
-    assert!(!tri.exists(), "--report-only ran the missing case");
+    assert!(
+        !tri.exists() && !h75.exists(),
+        "--report-only ran a missing case"
+    );
     assert_eq!(mtime(&report), stamp, "--report-only rewrote report.md");
+    assert_eq!(
+        mtime(&out.join("clay/sweep.csv")),
+        sweep_stamp,
+        "--report-only rewrote the sweep files"
+    );
+    assert!(out.join("figures/partial/fig7_clay_fraction.png").exists());
     let md = std::fs::read_to_string(out.join("report-partial.md")).unwrap();
     assert!(
-        md.contains("## Partial report: 2 of 3 lab runs finished"),
+        md.contains("## Partial report: 6 of 8 lab runs finished"),
         "{md}"
     );
     assert!(
-        md.contains("Not finished: table1 (1): seed1/triaxial_1mpa."),
+        md.contains(
+            "Not finished: table1 (1): seed1/triaxial_1mpa; clay (1): minerals.clay.fraction=0.75/seed1."
+        ),
         "{md}"
     );
-    // the UCS and Brazilian numbers are there, c and φ (triaxial) are not
+    // the trend covers the points with a value; c and φ need the triaxial
+    assert!(md.contains("UCS against clay fraction (0.15–0.60)"), "{md}");
+    assert!(md.contains("not measured: c (MPa), φ (°)"), "{md}");
+    // the UCS and Brazilian numbers are there, c and φ are not
     let ucs_row = md.lines().find(|l| l.starts_with("| UCS (MPa) |")).unwrap();
     assert!(!ucs_row.starts_with("| UCS (MPa) | – |"), "{md}");
     assert!(md.contains("| Cohesion c (MPa) | – |"), "{md}");
     assert!(out.join("report-partial.html").exists());
+
+    // running the reproduction again makes the two runs and replaces the partial report
+    let done = reproduce(&["--seeds", "1"]);
+    assert!(done.status.success(), "{}", stderr(&done));
+    assert!(tri.exists() && h75.exists());
+    assert!(!out.join("report-partial.md").exists() && !out.join("figures/partial").exists());
+    assert!(
+        !std::fs::read_to_string(&report)
+            .unwrap()
+            .contains("Partial report")
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

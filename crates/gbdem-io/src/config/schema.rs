@@ -556,8 +556,10 @@ pub struct LoadingSection {
     pub platen_speed_m_s: f64,
     /// `"each-platen"` (default) or `"total"`: the paper does not say.
     pub speed_applies_to: SpeedAppliesTo,
-    /// A test stops once the stress has fallen below this fraction of the peak (with a crack
-    /// since the peak), in (0, 1); default 0.7.
+    /// A test stops once the stress has fallen below this fraction of the peak, in (0, 1);
+    /// default 0.7. The drop counts only as failure: a crack since the peak and cracks
+    /// during loading of at least 0.5 % of the bonds (an unbonded specimen therefore runs to
+    /// `max_axial_strain`).
     pub post_peak_fraction: f64,
     /// A test stops at this axial strain at the latest, in (0, 1); default 0.03.
     pub max_axial_strain: f64,

@@ -108,16 +108,23 @@ pub struct TrendVerdict {
     pub expected: Direction,
     /// gbdem's direction (None: no clear direction or too few points).
     pub observed: Option<Direction>,
-    /// Mean at the first (smallest) swept value.
+    /// Mean at the first (smallest) swept value with a value.
     pub first: f64,
-    /// Mean at the last (largest) swept value.
+    /// Mean at the last (largest) swept value with a value.
     pub last: f64,
+    /// The swept values of `first` and `last` (the ends of the points with a value, which
+    /// are the sweep's ends unless an end point has none).
+    pub first_x: f64,
+    /// See `first_x`.
+    pub last_x: f64,
     /// Least-squares slope of the means (per unit of the swept value).
     pub slope: f64,
     /// Whether |last − first| is below the combined scatter over seeds of the two ends.
     pub within_scatter: bool,
     /// Points with a value (a trend needs two at distinct swept values).
     pub points: usize,
+    /// Distinct swept values among them.
+    pub distinct_x: usize,
 }
 
 impl TrendVerdict {
@@ -156,10 +163,11 @@ impl TrendVerdict {
     pub fn observed_words(&self) -> String {
         let d = match self.observed {
             Some(d) => d.word().to_string(),
+            None if self.points == 0 => return "has no point with a value".into(),
             None if !self.has_slope() => {
                 return format!(
-                    "has too few points for a trend ({} with a value)",
-                    self.points
+                    "has too few points for a trend ({} with a value, at {} distinct swept value(s))",
+                    self.points, self.distinct_x
                 );
             }
             None => "shows no clear direction".into(),
@@ -183,14 +191,19 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         .filter(|(x, m, _)| x.is_finite() && m.is_finite())
         .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let distinct_x =
+        pts.windows(2).filter(|w| w[0].0 != w[1].0).count() + usize::from(!pts.is_empty());
     let none = TrendVerdict {
         expected,
         observed: None,
         first: pts.first().map_or(f64::NAN, |p| p.1),
         last: pts.last().map_or(f64::NAN, |p| p.1),
+        first_x: pts.first().map_or(f64::NAN, |p| p.0),
+        last_x: pts.last().map_or(f64::NAN, |p| p.0),
         slope: f64::NAN,
         within_scatter: false,
         points: pts.len(),
+        distinct_x,
     };
     if pts.len() < 2 {
         return none;
@@ -220,9 +233,12 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         observed,
         first: f.1,
         last: l.1,
+        first_x: f.0,
+        last_x: l.0,
         slope,
         within_scatter: change.abs() < scatter,
         points: pts.len(),
+        distinct_x,
     }
 }
 
@@ -275,8 +291,18 @@ mod tests {
         assert_eq!((one.observed, one.points), (None, 1));
         assert_eq!(
             one.observed_words(),
-            "has too few points for a trend (1 with a value)"
+            "has too few points for a trend (1 with a value, at 1 distinct swept value(s))"
         );
+        let flat = trend(&[2.0, 2.0], &[1.0, 3.0], &[0.0, 0.0], Direction::Rises);
+        assert!(!flat.has_slope() && flat.points == 2 && flat.distinct_x == 1);
+        // an end point without a value: the ends are those of the points with one
+        let t = trend(
+            &[1.0, 2.0, 3.0],
+            &[1.0, 2.0, f64::NAN],
+            &[0.0; 3],
+            Direction::Rises,
+        );
+        assert_eq!((t.first_x, t.last_x, t.last), (1.0, 2.0, 2.0));
         assert_eq!(
             one.phrase(),
             "cannot be compared with the paper's direction"

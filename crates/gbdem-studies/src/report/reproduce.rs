@@ -86,6 +86,8 @@ pub struct ReproduceData {
     pub missing: Vec<String>,
     /// Wall time of this invocation (s), runs finished earlier not counted.
     pub wall_seconds: f64,
+    /// Sum of the finished runs' own wall times (s), runs finished earlier included.
+    pub compute_seconds: f64,
     /// Parallel workers.
     pub workers: usize,
     /// gbdem version.
@@ -119,6 +121,19 @@ fn agree_word(g: f64, p: f64) -> &'static str {
     }
 }
 
+/// The swept range a trend covers: the ends of its points with a value, or of `x` (the whole
+/// sweep) when it has no slope.
+fn ends_x(t: &super::TrendVerdict, x: &[f64]) -> (f64, f64) {
+    if t.has_slope() {
+        (t.first_x, t.last_x)
+    } else {
+        (
+            x.iter().copied().fold(f64::INFINITY, f64::min),
+            x.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    }
+}
+
 /// The ends of a series in the order of `x` ascending: (first, last).
 fn ends(x: &[f64], s: &Series) -> (f64, f64) {
     let t = trend(x, &s.mean, &s.std, Direction::Rises);
@@ -136,19 +151,24 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
             format!("Partial report: {finished} of {} lab runs finished", d.runs),
         ));
         b.push(Block::Para(format!(
-            "The numbers below come from the finished runs alone (a mean over fewer seeds, a trend or fit over fewer points) and will change as the others finish; running the same `gbdem reproduce` command again completes the reproduction and writes report.md. Not finished: {}.",
+            "The numbers below come from the finished runs alone (a mean over fewer seeds, a trend or fit over fewer points) and will change as the others finish. The reproduction writes report.md when its last run has finished (if it was stopped, run the same `gbdem reproduce` command without --report-only to continue it). Not finished: {}.",
             missing_summary(&d.missing)
         )));
     }
     let runs = if d.missing.is_empty() {
         format!(
-            "{} lab runs; wall time {:.1} min with {} parallel worker(s), 1 thread each",
+            "{} lab runs, {:.1} min of compute (the sum of the runs' wall times, one thread each); this invocation {:.1} min with {} parallel worker(s)",
             d.runs,
+            d.compute_seconds / 60.0,
             d.wall_seconds / 60.0,
             d.workers
         )
     } else {
-        format!("{finished} of {} lab runs finished", d.runs)
+        format!(
+            "{finished} of {} lab runs finished ({:.1} min of compute so far)",
+            d.runs,
+            d.compute_seconds / 60.0
+        )
     };
     b.push(Block::Para(format!(
         "Scale: {}. {} Seeds per point: {} ({} seeds). {runs}; gbdem {}.",
@@ -169,8 +189,8 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         let (p0, p1) = paper::CLAY_PEAK_ENDS_MPA;
         verdicts.push(format!(
             "UCS against clay fraction ({}–{}): gbdem {}{}, which {} (paper: falls from {p0} to {p1} MPa, {}).",
-            fixed(c.h.first().copied().unwrap_or(f64::NAN), 2),
-            fixed(c.h.last().copied().unwrap_or(f64::NAN), 2),
+            fixed(ends_x(&t, &c.h).0, 2),
+            fixed(ends_x(&t, &c.h).1, 2),
             t.observed_words(),
             t.detail(|| format!(
                 " from {} to {} MPa ({})",
@@ -195,8 +215,8 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         );
         verdicts.push(format!(
             "Inter-grain share of cracks as the grains get smaller (grain count {} → {}): gbdem {}{}, which {} (paper: rises from {} % to {} %).",
-            fixed(g.paper_counts.iter().copied().fold(f64::INFINITY, f64::min), 0),
-            fixed(g.paper_counts.iter().copied().fold(f64::NEG_INFINITY, f64::max), 0),
+            fixed(ends_x(&t, &g.paper_counts).0, 0),
+            fixed(ends_x(&t, &g.paper_counts).1, 0),
             t.observed_words(),
             t.detail(|| format!(" from {} % to {} %", fixed(t.first, 1), fixed(t.last, 1))),
             t.phrase(),
@@ -207,9 +227,14 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
     if let Some(t1) = &d.table1 {
         let mut dis = Vec::new();
         let mut ok = Vec::new();
+        let mut unmeasured = Vec::new();
         for p in Property::ALL {
             let g = t1.measured.get(p);
             let ps = paper::table1_simulation(p);
+            if !g.is_finite() {
+                unmeasured.push(short(p));
+                continue;
+            }
             let item = format!(
                 "{} {} vs {} ({})",
                 short(p),
@@ -223,14 +248,20 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
                 dis.push(item);
             }
         }
-        if dis.is_empty() {
-            verdicts.push(
-                "Table 1: every gbdem property agrees with the paper's simulation (within 15 %)."
-                    .into(),
-            );
+        let not_measured = if unmeasured.is_empty() {
+            String::new()
+        } else {
+            format!("; not measured: {}", unmeasured.join(", "))
+        };
+        if dis.is_empty() && !ok.is_empty() {
+            verdicts.push(format!(
+                "Table 1: every measured gbdem property agrees with the paper's simulation (within 15 %){not_measured}."
+            ));
+        } else if dis.is_empty() {
+            verdicts.push(format!("Table 1: no property measured{not_measured}."));
         } else {
             verdicts.push(format!(
-                "Table 1: gbdem disagrees with the paper's simulation on {}{}.",
+                "Table 1: gbdem disagrees with the paper's simulation on {}{}{not_measured}.",
                 dis.join("; "),
                 if ok.is_empty() {
                     String::new()
@@ -632,9 +663,9 @@ fn grain_section(g: &GrainStudy, b: &mut Vec<Block>) {
             t.detail(|| format!(
                 " ({} % at {} grains → {} % at {} grains)",
                 fixed(t.first, 1),
-                fixed(lo_count, 0),
+                fixed(t.first_x, 0),
                 fixed(t.last, 1),
-                fixed(hi_count, 0)
+                fixed(t.last_x, 0)
             )),
             t.phrase(),
             paper::GRAIN_INTER_SHARE_PCT.0,
@@ -707,6 +738,7 @@ mod tests {
             runs: 48,
             missing: vec![],
             wall_seconds: 600.0,
+            compute_seconds: 1200.0,
             workers: 2,
             version: "0.1.0".into(),
             table1: Some(Table1Study {
@@ -767,7 +799,10 @@ mod tests {
         );
         let full = super::super::to_markdown(&reproduce_document(&d));
         assert!(!full.contains("Partial report"), "{full}");
-        assert!(full.contains("48 lab runs; wall time 10.0 min"), "{full}");
+        assert!(
+            full.contains("48 lab runs, 20.0 min of compute (the sum of the runs' wall times, one thread each); this invocation 10.0 min with 2 parallel worker(s)"),
+            "{full}"
+        );
         d.missing = vec![
             "table1/seed2/ucs".into(),
             "clay/minerals.clay.fraction=0.3/seed1".into(),
@@ -783,8 +818,11 @@ mod tests {
             md.contains("Not finished: table1 (2): seed2/ucs, seed3/triaxial_4mpa; clay (1): minerals.clay.fraction=0.3/seed1."),
             "{md}"
         );
-        assert!(md.contains("45 of 48 lab runs finished; gbdem"), "{md}");
-        assert!(!md.contains("wall time 10.0 min"), "{md}");
+        assert!(
+            md.contains("45 of 48 lab runs finished (20.0 min of compute so far); gbdem"),
+            "{md}"
+        );
+        assert!(!md.contains("this invocation"), "{md}");
     }
 
     #[test]
