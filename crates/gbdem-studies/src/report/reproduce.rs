@@ -151,7 +151,7 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
             format!("Partial report: {finished} of {} lab runs finished", d.runs),
         ));
         b.push(Block::Para(format!(
-            "The numbers below come from the finished runs alone (a mean over fewer seeds, a trend or fit over fewer points) and will change as the others finish. The reproduction writes report.md when its last run has finished (if it was stopped, run the same `gbdem reproduce` command without --report-only to continue it). Not finished: {}.",
+            "The numbers below come from the finished runs alone (a mean over fewer seeds, a trend or fit over fewer points) and will change as the others finish. The reproduction writes report.md when its last run has finished (if it was stopped, run the same gbdem reproduce command without --report-only to continue it). Not finished: {}.",
             missing_summary(&d.missing)
         )));
     }
