@@ -267,10 +267,9 @@ fn write_snapshots(dir: &Path, state: &RunState, s: &LabSummary) -> Result<()> {
     let peak = (0..h.len())
         .max_by(|&a, &b| h[a].axial_stress.total_cmp(&h[b].axial_stress))
         .unwrap_or(0);
-    let s3 = s.confinement.unwrap_or(0.0);
     let mut moments: Vec<(String, usize)> = vec![("start".into(), 0)];
     if let Some(ci) = preferred_ci(s) {
-        moments.push(("sigma_ci".into(), nearest_row(h, ci + 0.0 * s3, peak)));
+        moments.push(("sigma_ci".into(), nearest_row(h, ci, peak)));
     }
     if let Some(cd) = preferred_cd(s) {
         moments.push(("sigma_cd".into(), nearest_row(h, cd, peak)));

@@ -570,7 +570,8 @@ pub struct LoadingSection {
     pub servo_alpha: f64,
     /// Steps between two history records, ≥ 1; default 200.
     pub history_interval_steps: u64,
-    /// Steps of relaxation before loading (e.g. after confining); default 2000.
+    /// Steps of relaxation with the walls at rest before loading a UCS or Brazilian test (the
+    /// triaxial test confines instead); default 2000.
     pub relax_steps: u64,
 }
 
