@@ -227,6 +227,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     ))?
     .text;
     prepare_study_dir(&out, MARKER)?;
+    let _lock = crate::commands::common::lock_folder(&out)?;
     gbdem_io::atomic::write_atomic(out.join(MARKER), text.as_bytes())?;
     let fp = fingerprint(&problem, &material_text);
     let mut cache = files::calibration::read_cache(&out, &fp).map_err(study_error)?;

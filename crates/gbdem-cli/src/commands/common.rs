@@ -46,7 +46,37 @@ pub fn load_model(args: &ModelArgs) -> Result<Model> {
     })
 }
 
-/// Create the output folder: `out`, or `runs/<default>`; it must not exist or be empty.
+/// The lock file of a run or study folder.
+pub const LOCK_FILE: &str = ".gbdem.lock";
+
+/// An exclusive lock on a run or study folder, held while a command works in it, so two
+/// processes never write the same folder. The operating system releases it when the process
+/// ends, however it ends; the (empty) lock file stays.
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+/// Lock `dir` (which must exist) for this process; another gbdem process working in it is an
+/// input error. Where the file system cannot lock, the folder is used unlocked.
+pub fn lock_folder(dir: &Path) -> Result<FolderLock> {
+    let path = dir.join(LOCK_FILE);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("creating {}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) | Err(std::fs::TryLockError::Error(_)) => Ok(FolderLock { _file: file }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
+            "{}: another gbdem process is working in this folder; wait for it to finish (or stop it) first",
+            dir.display()
+        ))),
+    }
+}
+
+/// Create the output folder: `out`, or `runs/<default>`; it must not exist or be empty (a
+/// lock file alone counts as empty).
 pub fn prepare_out(out: &Option<PathBuf>, default: &str) -> Result<PathBuf> {
     let dir = out
         .clone()
@@ -54,8 +84,8 @@ pub fn prepare_out(out: &Option<PathBuf>, default: &str) -> Result<PathBuf> {
     if dir.exists() {
         let non_empty = std::fs::read_dir(&dir)
             .with_context(|| format!("reading {}", dir.display()))?
-            .next()
-            .is_some();
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name() != LOCK_FILE);
         if non_empty {
             return Err(input(format!(
                 "{}: the output folder exists and is not empty; choose another --out, or continue an interrupted run with --resume {}",

@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::cli::{LabArgs, TriaxialArgs};
-use crate::commands::common::{Model, lab_error, load_model, prepare_out, version, write_json};
+use crate::commands::common::{
+    FolderLock, Model, lab_error, load_model, lock_folder, prepare_out, version, write_json,
+};
 use crate::commands::{outputs, specimen};
 use crate::exit::input;
 
@@ -280,8 +282,15 @@ fn start(
     args: &LabArgs,
     command: &str,
     mut confinements: Vec<f64>,
-) -> Result<(PathBuf, Plan, Model)> {
+) -> Result<(PathBuf, Plan, Model, FolderLock)> {
     if let Some(dir) = &args.resume {
+        if !dir.join("run.json").exists() {
+            return Err(input(format!(
+                "{}: not a gbdem run folder (no run.json)",
+                dir.display()
+            )));
+        }
+        let lock = lock_folder(dir)?;
         let text = std::fs::read_to_string(dir.join("run.json")).map_err(|_| {
             input(format!(
                 "{}: not a gbdem run folder (no run.json)",
@@ -303,7 +312,7 @@ fn start(
             plan.seed,
             &dir.join("material.toml"),
         )?;
-        return Ok((dir.clone(), plan, model));
+        return Ok((dir.clone(), plan, model, lock));
     }
     let model = load_model(&args.model)?;
     if confinements.is_empty() && matches!(command, "triaxial" | "characterize") {
@@ -329,6 +338,7 @@ fn start(
         &args.out.out,
         &format!("{command}-{}-seed{}", model.name, model.seed),
     )?;
+    let lock = lock_folder(&dir)?;
     let plan = Plan {
         command: command.into(),
         material: model.text.clone(),
@@ -341,12 +351,12 @@ fn start(
         dir.join("run.json"),
         serde_json::to_string_pretty(&plan)?.as_bytes(),
     )?;
-    Ok((dir, plan, model))
+    Ok((dir, plan, model, lock))
 }
 
 /// `gbdem ucs` and `gbdem brazilian`.
 pub fn single(args: &LabArgs, kind: TestKind) -> Result<()> {
-    let (dir, plan, model) = start(args, kind.name(), Vec::new())?;
+    let (dir, plan, model, _lock) = start(args, kind.name(), Vec::new())?;
     let source = match &plan.specimen {
         Some(p) => Source::Reuse(p),
         None => Source::Generate,
@@ -455,7 +465,7 @@ fn triaxial_series(
 /// `gbdem triaxial`.
 pub fn triaxial(args: &TriaxialArgs) -> Result<()> {
     let confinements = confinement_list(args)?;
-    let (dir, plan, model) = start(&args.lab, "triaxial", confinements)?;
+    let (dir, plan, model, _lock) = start(&args.lab, "triaxial", confinements)?;
     let (runs, fit) = triaxial_series(&dir, &plan, &model, args.lab.out.quiet)?;
     let list: Vec<serde_json::Value> = runs
         .iter()
@@ -484,7 +494,7 @@ fn confinement_list(args: &TriaxialArgs) -> Result<Vec<f64>> {
 /// `gbdem characterize`.
 pub fn characterize(args: &TriaxialArgs) -> Result<()> {
     let confinements = confinement_list(args)?;
-    let (dir, plan, model) = start(&args.lab, "characterize", confinements)?;
+    let (dir, plan, model, _lock) = start(&args.lab, "characterize", confinements)?;
     let quiet = args.lab.out.quiet;
     let cylinder = shared_specimen(&dir, "specimen", &plan, &model, false, quiet)?;
     let disc = shared_specimen(&dir, "disc", &plan, &model, true, quiet)?;

@@ -230,6 +230,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     jobs.extend(clay_jobs.iter().cloned());
     jobs.extend(grain_jobs.iter().cloned());
     validate_jobs(&jobs)?;
+    // a reproduction locks its folder; --report-only only reads finished runs
+    let _lock = if args.report_only {
+        None
+    } else {
+        prepare_study_dir(&out, MARKER)?;
+        Some(crate::commands::common::lock_folder(&out)?)
+    };
     let results: Vec<Option<JobResult>> = if args.report_only {
         if !out.join(MARKER).exists() {
             return Err(input(format!(
@@ -248,7 +255,6 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
             .map(|j| j.finished().with_context(|| format!("case {}", j.label)))
             .collect::<Result<_>>()?
     } else {
-        prepare_study_dir(&out, MARKER)?;
         files::write_json(
             &out.join(MARKER),
             &serde_json::json!({

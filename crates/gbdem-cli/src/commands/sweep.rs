@@ -345,8 +345,8 @@ pub fn prepare_study_dir(out: &Path, marker: &str) -> Result<()> {
     if out.exists() {
         let non_empty = std::fs::read_dir(out)
             .with_context(|| format!("reading {}", out.display()))?
-            .next()
-            .is_some();
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name() != crate::commands::common::LOCK_FILE);
         if non_empty && !out.join(marker).exists() {
             return Err(input(format!(
                 "{}: the folder exists and does not hold a study of this kind (no {marker}); choose another --out",
@@ -456,6 +456,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let jobs = sweep_jobs(&spec, &out);
     validate_jobs(&jobs)?;
     prepare_study_dir(&out, "sweep.toml")?;
+    let _lock = crate::commands::common::lock_folder(&out)?;
     gbdem_io::atomic::write_atomic(out.join("sweep.toml"), text.as_bytes())?;
     if !args.quiet {
         eprintln!(

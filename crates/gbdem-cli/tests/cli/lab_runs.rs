@@ -204,3 +204,46 @@ fn settling_drops_do_not_end_a_test() {
     assert!(ts > 0.25 && ts < 0.5, "tensile strength {ts} MPa");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A run folder is locked while a gbdem process works in it: a second process resuming it is
+/// an input error (exit code 2) and leaves the run alone; once the first has finished (the
+/// lock is released with the process) the folder can be resumed again.
+#[test]
+fn a_folder_in_use_is_locked() {
+    let dir = temp_dir("lock");
+    let out = dir.join("run");
+    let mut first = gbdem()
+        .args(["--threads", "1", "ucs", "--quick", "--quiet"])
+        .args(["--set", "specimen.quick.diameter_mm=12"])
+        .args(["--set", "specimen.quick.height_mm=24"])
+        .arg("--out")
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    let t = std::time::Instant::now();
+    while !out.join("run.json").exists() {
+        assert!(t.elapsed().as_secs() < 120, "the first run never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = gbdem()
+        .args(["ucs", "--quiet", "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    // the first run (several seconds) is still going when the second gives up
+    assert!(!out.join("lab_summary.json").exists());
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(
+        stderr(&second).contains("another gbdem process is working in this folder"),
+        "{}",
+        stderr(&second)
+    );
+    assert!(first.wait().unwrap().success());
+    let again = gbdem()
+        .args(["ucs", "--quiet", "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(again.status.success(), "{}", stderr(&again));
+    let _ = std::fs::remove_dir_all(&dir);
+}
