@@ -15,10 +15,9 @@ fn edited_preset(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> Pat
 
 fn expect_rejected(args: &[&str], must_contain: &[&str]) {
     let out = run(args);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "exit code for {args:?}: {err}");
+    eprintln!("checking {args:?}");
     for s in must_contain {
-        assert!(err.contains(s), "message for {args:?} lacks {s:?}: {err}");
+        assert_rejected(&out, s);
     }
 }
 

@@ -232,12 +232,7 @@ fn a_folder_in_use_is_locked() {
         .unwrap();
     // the first run (several seconds) is still going when the second gives up
     assert!(!out.join("lab_summary.json").exists());
-    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
-    assert!(
-        stderr(&second).contains("another gbdem process is working in this folder"),
-        "{}",
-        stderr(&second)
-    );
+    assert_rejected(&second, "another gbdem process is working in this folder");
     assert!(first.wait().unwrap().success());
     let again = gbdem()
         .args(["ucs", "--quiet", "--resume"])

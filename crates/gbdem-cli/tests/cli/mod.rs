@@ -35,6 +35,13 @@ pub fn json(path: &Path) -> serde_json::Value {
     .unwrap()
 }
 
+/// Assert that `out` is an input error (exit code 2) whose message contains `needle`.
+pub fn assert_rejected(out: &Output, needle: &str) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "exit code: {err}");
+    assert!(err.contains(needle), "message lacks {needle:?}: {err}");
+}
+
 /// stderr as text.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 use gbdem_studies::calibrate::CalSpec;
 use gbdem_studies::files::load_material;
 
-use super::{gbdem, stderr, temp_dir};
+use super::{assert_rejected, gbdem, stderr, temp_dir};
 
 const SMALL: &str = r#"["specimen.quick.diameter_mm=12", "specimen.quick.height_mm=24"]"#;
 
@@ -346,12 +346,7 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
         c.args(extra).output().unwrap()
     };
     let none = reproduce(&["--seeds", "1", "--report-only"]);
-    assert_eq!(none.status.code(), Some(2), "{}", stderr(&none));
-    assert!(
-        stderr(&none).contains("no reproduction here (no reproduce.json)"),
-        "{}",
-        stderr(&none)
-    );
+    assert_rejected(&none, "no reproduction here (no reproduce.json)");
     assert!(!out.exists(), "--report-only made the output folder");
 
     let full = reproduce(&["--seeds", "1"]);
@@ -368,11 +363,9 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
     let sweep_stamp = mtime(&out.join("clay/sweep.csv"));
 
     let other = reproduce(&["--seeds", "2", "--report-only"]);
-    assert_eq!(other.status.code(), Some(2), "{}", stderr(&other));
-    assert!(
-        stderr(&other).contains("this reproduction was made with --scale quick --seeds 1"),
-        "{}",
-        stderr(&other)
+    assert_rejected(
+        &other,
+        "this reproduction was made with --scale quick --seeds 1",
     );
 
     let tri = out.join("table1/seed1/triaxial_1mpa");
