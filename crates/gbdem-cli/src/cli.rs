@@ -6,7 +6,12 @@ use clap::{Args, Parser, Subcommand};
 
 /// gbdem: grain-based discrete-element simulation of rock.
 #[derive(Debug, Parser)]
-#[command(name = "gbdem", version, about, long_about = None)]
+#[command(
+    name = "gbdem",
+    version,
+    about = "gbdem: grain-based discrete-element simulation of rock",
+    long_about = None
+)]
 pub struct Cli {
     /// Worker threads (default: all cores). Results are identical for any value.
     #[arg(long, global = true)]
@@ -23,6 +28,8 @@ pub enum Command {
     Preset(PresetArgs),
     /// Validate a material file without running anything.
     Check(CheckArgs),
+    /// List the keys of the material file: type, default, allowed values and meaning.
+    Keys(KeysArgs),
     /// Generate a specimen: packing, mineral grains, bonds and joints.
     Specimen(SpecimenArgs),
     /// Uniaxial compression test.
@@ -63,7 +70,8 @@ pub struct SweepArgs {
 pub struct CalibrateArgs {
     /// The calibration specification (TOML; see examples/calibrate_quick.toml).
     pub spec: PathBuf,
-    /// Output folder (default runs/calibrate-NAME); run again with the same folder to continue.
+    /// Output folder (default runs/calibrate-STEM, STEM the spec file name without `.toml`); run
+    /// again with the same folder to continue.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// No progress lines.
@@ -146,6 +154,16 @@ pub struct PresetArgs {
     pub name: Option<String>,
 }
 
+/// Options of `gbdem keys`.
+#[derive(Debug, Args)]
+pub struct KeysArgs {
+    /// Only keys whose dotted path contains this text (e.g. `pb_` or `genesis.`).
+    pub filter: Option<String>,
+    /// Print the Markdown page docs/material_file.md instead (all keys).
+    #[arg(long, conflicts_with = "filter")]
+    pub markdown: bool,
+}
+
 /// Options of `gbdem check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -168,7 +186,8 @@ pub struct ModelArgs {
     /// Override a key of the material file: `--set minerals.clay.pb_ten_mpa=8` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// The same model in the small `[specimen.quick]` specimen (a 20 × 40 mm cylinder).
+    /// The same model in the small specimen: `[specimen.quick]` (by default a 20 × 40 mm
+    /// cylinder), or for a Brazilian test the quick disc of `[specimen.brazilian]` (20 × 10 mm).
     #[arg(long)]
     pub quick: bool,
     /// Seed of the genesis (default: `genesis.seed` of the material file).

@@ -4,7 +4,8 @@
 //!
 //! * `pairs`: every neighbour pair, with its model tag, its link into `bonds` or `joints`, the
 //!   stored linear shear force, and the output slots of the last force pass (force on j, torque
-//!   on i, torque on j). Each slot is written by exactly one work item.
+//!   on j; the i side is summed per row in `row_force` and `row_torque`). Each slot is written by
+//!   exactly one work item.
 //! * `bonds`, `joints`: one record per installed parallel bond / smooth joint, also sorted by
 //!   key, so a contiguous range of pairs maps to a contiguous range of bonds; the force pass
 //!   splits both at the same keys and runs the pieces in parallel without sharing.

@@ -11,7 +11,7 @@
 //! Module map: [`control`] wall servos · [`math`] vectors and rotations · [`particles`] sphere arrays · [`walls`] rigid
 //! boundaries · [`materials`] linear contact properties · [`detection`] cell grid and
 //! neighbour list · [`interactions`] persistent contact state · [`models`] force laws ·
-//! [`params`] step constants · [`step`] the pipeline · [`world`] the state · [`energy`]
+//! [`params`] step constants · [`profile`] stage timings · [`step`] the pipeline · [`world`] the state · [`energy`]
 //! bookkeeping · [`events`] crack events · [`error`] faults.
 
 #[cfg(target_arch = "x86_64")]

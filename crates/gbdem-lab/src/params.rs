@@ -103,7 +103,7 @@ impl LoadingParams {
         }
         if !(self.gauge_band > 0.0 && self.gauge_band <= 1.0) {
             return Err(LabError::invalid(
-                "loading.gauge_band",
+                "gauge_band (lab parameter, not a material-file key)",
                 "must lie in (0, 1]",
             ));
         }

@@ -188,8 +188,10 @@ pub fn measure(runs: &LabRuns) -> Measured {
                 n += m.n;
             }
         }
-        let (c, phi, r2) = match gbdem_analysis::fit::mohr_coulomb_fit(&s3, &s1) {
-            Ok(f) => (f.cohesion, f.friction_angle_deg, Ok(f.r_squared)),
+        // the fit works in Pa; the summaries and `Measured` in MPa
+        let pa = |v: &[f64]| v.iter().map(|x| x * 1e6).collect::<Vec<f64>>();
+        let (c, phi, r2) = match gbdem_analysis::fit::mohr_coulomb_fit(&pa(&s3), &pa(&s1)) {
+            Ok(f) => (f.cohesion * 1e-6, f.friction_angle_deg, Ok(f.r_squared)),
             Err(e) => (f64::NAN, f64::NAN, Err(e.to_string())),
         };
         let m = |value: f64| Measure {

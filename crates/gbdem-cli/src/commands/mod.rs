@@ -5,6 +5,7 @@ mod bench;
 mod calibrate;
 mod check;
 pub mod common;
+mod keys;
 pub mod lab;
 pub mod outputs;
 mod preset;
@@ -21,6 +22,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Preset(args) => preset::run(&args),
         Command::Check(args) => check::run(&args),
+        Command::Keys(args) => keys::run(&args),
         Command::Specimen(args) => specimen::run(&args),
         Command::Ucs(args) => lab::single(&args, TestKind::Ucs),
         Command::Brazilian(args) => lab::single(&args, TestKind::Brazilian),

@@ -171,3 +171,23 @@ fn a_specimen_folder_from_an_incompatible_version_is_rejected() {
         &["no specimen"],
     );
 }
+
+#[test]
+fn keys_lists_the_material_keys_and_rejects_an_unknown_filter() {
+    let out = run(&["keys", "genesis.install"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.starts_with("genesis.install_gap_mm  (number, default 0.0)\n"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 2, "one key, one meaning line: {text}");
+    // every key of every section of the Markdown page is also in the plain list
+    let all = String::from_utf8(run(&["keys"]).stdout).unwrap();
+    let md = String::from_utf8(run(&["keys", "--markdown"]).stdout).unwrap();
+    let rows = md.lines().filter(|l| l.starts_with("| `")).count();
+    let keys = all.lines().filter(|l| !l.starts_with(' ')).count();
+    assert_eq!(rows, keys);
+    assert!(keys > 80, "{keys} keys");
+    expect_rejected(&["keys", "no_such_key"], &["no_such_key", "gbdem keys"]);
+}

@@ -9,11 +9,12 @@
 //! Fn ← Fn − kn A Δûn                  Fs* = Fs − ks A Δûs
 //! ```
 //!
-//! with A = π(λ·min(R1,R2))² and kn, ks stresses per length (Pa/m). Δu is the full
-//! contact-point relative displacement including the spin terms, and the joint force is applied
-//! at the contact point with its lever-arm torques on both balls; there is no bond moment.
-//! This keeps the joint energy-consistent (YADE's JCFpm leaves both the spin terms and the
-//! torques out).
+//! with A = π(λ·min(R1,R2))² and kn, ks stresses per length (Pa/m); there is no bond moment.
+//! By default ([`crate::JointKinematics::ContactPoint`]) Δu is the full contact-point relative
+//! displacement including the spin terms, and the force pass applies the joint force at the
+//! contact point with its lever-arm torques on both balls, which keeps the joint
+//! energy-consistent. With [`crate::JointKinematics::Translational`] (YADE's JCFpm) Δu is the
+//! centres' relative displacement and the force acts without torques. This module only sees Δu.
 //!
 //! * Bonded: a tensile break when −Fn/A ≥ σc; else a shear break when |Fs*| ≥ (c + (Fn/A) tan φ)A,
 //!   after which the joint continues unbonded in the same step.
@@ -115,8 +116,9 @@ pub struct JointOutcome {
     pub broke: Option<(BreakMode, f64, Vec3, f64)>,
 }
 
-/// Advance a joint by one step; `du` is the contact-point relative displacement increment of
-/// particle 2 with respect to particle 1 (m).
+/// Advance a joint by one step; `du` is the relative displacement increment of particle 2 with
+/// respect to particle 1 over the step (m), at the contact point or of the centres depending on
+/// the [`crate::JointKinematics`].
 #[inline(always)]
 pub fn update(du: Vec3, p: &JointParams, s: &mut JointState) -> JointOutcome {
     let a = p.area();

@@ -31,6 +31,7 @@
 
 mod error;
 pub mod overrides;
+pub mod reference;
 mod resolve;
 pub mod schema;
 pub mod validate;

@@ -10,11 +10,12 @@
 
 use std::path::PathBuf;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// A whole material file: a rock model, its specimens, the genesis and test settings, and the
 /// lab targets.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialFile {
     /// Short name of the material, e.g. `"mudstone"` (used in reports and file names).
@@ -35,6 +36,7 @@ pub struct MaterialFile {
     /// `[minerals.<name>]`: the minerals, in the order they appear in the file. The position
     /// is the mineral id (and material slot), so ids are stable for a given file.
     #[serde(with = "ordered_minerals")]
+    #[schemars(with = "std::collections::BTreeMap<String, MineralSection>")]
     pub minerals: Vec<(String, MineralSection)>,
     /// `[interface]`: grain-boundary (inter-grain) parameters.
     pub interface: InterfaceSection,
@@ -63,7 +65,7 @@ pub struct MaterialFile {
 }
 
 /// Shape of a specimen (`shape` key).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Shape {
     /// `"cylinder"`: needs `diameter_mm` and `height_mm`; axis along z.
@@ -88,7 +90,7 @@ impl Shape {
 /// `[specimen]`: the test specimen (shape and size in mm), with two sub-tables.
 ///
 /// Only the dimension keys of the chosen shape may be given.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpecimenSection {
     /// `"cylinder"`, `"prism"` or `"disc"`.
@@ -133,7 +135,7 @@ impl SpecimenSection {
 }
 
 /// A specimen shape and its dimensions (mm); the `[specimen.quick]` table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VesselSpec {
     /// `"cylinder"`, `"prism"` or `"disc"`.
@@ -175,7 +177,7 @@ impl VesselSpec {
 }
 
 /// `[specimen.brazilian]`: the Brazilian disc and its `--quick` variant (mm).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct BrazilianSection {
     /// Disc diameter (mm), default 50.
@@ -200,7 +202,7 @@ impl Default for BrazilianSection {
 }
 
 /// How ball diameters are distributed between the bounds (`size_distribution` key).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SizeDistributionKind {
     /// `"uniform-number"`: uniform by number (PFC `ball distribute`), the default.
@@ -211,7 +213,7 @@ pub enum SizeDistributionKind {
 }
 
 /// `[particles]`: ball diameters (mm).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesSection {
     /// Smallest ball diameter (mm), required.
@@ -227,7 +229,7 @@ pub struct ParticlesSection {
 /// ratio are `contact_emod_gpa` and `contact_kratio` when given, else the volume-fraction-
 /// weighted means over the minerals; the density is that mean; the wall modulus is
 /// `platens.emod_gpa`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct GenesisSection {
     /// Target porosity at full radii, in (0, 1); default 0.38.
@@ -293,7 +295,7 @@ impl Default for GenesisSection {
 }
 
 /// How grains are sized (`grains.sizing` key).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum GrainSizingKind {
     /// `"crystal-size"`: from each mineral's crystal-size distribution (default).
@@ -304,7 +306,7 @@ pub enum GrainSizingKind {
 }
 
 /// Which tessellation cuts the grains (`grains.tessellation` key).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum TessellationKind {
     /// `"laguerre"`: power diagram weighted by the crystal sizes (default).
@@ -315,7 +317,7 @@ pub enum TessellationKind {
 }
 
 /// What cements grain boundaries (`grains.boundary` key, physics.md §15 ambiguity 1).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum BoundaryKind {
     /// `"smooth-joint"`: smooth joints with the interface parameters (default).
@@ -326,7 +328,7 @@ pub enum BoundaryKind {
 }
 
 /// `[grains]`: the grain structure.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct GrainsSection {
     /// `"crystal-size"` (default) or `"count"`.
@@ -350,7 +352,7 @@ fn zero() -> f64 {
 
 /// `[minerals.<name>]`: one mineral. Inside its grains, contacts are linear + parallel bond
 /// with these parameters.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MineralSection {
     /// Volume fraction, in (0, 1]; the fractions of all minerals sum to 1 ± 0.001.
@@ -394,7 +396,7 @@ pub struct MineralSection {
 }
 
 /// How the smooth-joint stiffness follows from the interface moduli (`sj_stiffness_rule`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum StiffnessRuleKind {
     /// `"sum-of-moduli"`: sj_kn = (E* + Ē*)/(R1 + R2) (default).
@@ -405,7 +407,7 @@ pub enum StiffnessRuleKind {
 }
 
 /// Where the smooth-joint normal comes from (`joint_normal`, ambiguity 5).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum JointNormalKind {
     /// `"facet"`: the Laguerre facet between the two grains (default).
@@ -416,7 +418,7 @@ pub enum JointNormalKind {
 }
 
 /// How smooth joints read the balls' motion (`joint_kinematics`; physics.md §5.3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum JointKinematicsKind {
     /// `"contact-point"`: contact-point displacement with spin terms, lever-arm torques (default).
@@ -435,7 +437,7 @@ impl JointKinematicsKind {
 
 /// `[interface]`: grain-boundary parameters, used by smooth joints (default) or by parallel
 /// bonds (`grains.boundary = "parallel-bond"`), and by contacts that form between grains.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceSection {
     /// Linear contact modulus E* (GPa).
@@ -479,7 +481,7 @@ pub struct InterfaceSection {
 }
 
 /// Scatter distribution (`scatter.distribution`, ambiguity 3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum ScatterKind {
     /// `"none"`: deterministic strengths (default).
@@ -492,7 +494,7 @@ pub enum ScatterKind {
 }
 
 /// `[scatter]`: per-contact strength scatter (ambiguity 3).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct ScatterSection {
     /// `"none"` (default), `"weibull"` or `"normal"`.
@@ -517,7 +519,7 @@ impl Default for ScatterSection {
 }
 
 /// `[platens]`: ball–wall contacts of every wall (ambiguity 6: not in the paper).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlatensSection {
     /// Ball–wall contact modulus (GPa), kn = π R E*; default 1.5.
@@ -539,7 +541,7 @@ impl Default for PlatensSection {
 }
 
 /// `[engine]`: time stepping and contact detection.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct EngineSection {
     /// Local damping α of the tests, in [0, 1); default 0.7 (ambiguity 7).
@@ -561,7 +563,7 @@ impl Default for EngineSection {
 }
 
 /// What the platen speed refers to (`loading.speed_applies_to`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SpeedAppliesTo {
     /// `"each-platen"`: each of the two platens moves at the speed (default).
@@ -572,7 +574,7 @@ pub enum SpeedAppliesTo {
 }
 
 /// `[loading]`: how the lab tests load the specimen.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct LoadingSection {
     /// Platen speed (m/s), > 0; default 0.05 (the paper's value).
@@ -614,7 +616,7 @@ impl Default for LoadingSection {
 }
 
 /// `[lab]`: the laboratory targets; every key is optional.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct LabSection {
     /// Uniaxial compressive strength (MPa).
@@ -642,7 +644,7 @@ pub struct LabSection {
 }
 
 /// `[paper]`: the paper's own simulated values, same keys as `[lab]` without `curve_csv`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct PaperSection {
     /// Uniaxial compressive strength (MPa).
