@@ -795,24 +795,48 @@ fn t13_joint_at_45_degrees_model() {
 /// The joint normal force stays constant to 1e-12 (no climbing), the joint slides at μ times it,
 /// the pair force is Fn n̂j + Fs, the torques are the lever-arm torques of that force about the
 /// contact point, and the slip energy is μFn times the slip.
-#[test]
-fn t13_joint_at_45_degrees_world() {
-    let dt = 1e-8;
+/// The 45° joint of T13 (μ = 0.5, unbonded): its normal n̂j, in-plane direction t, kn A, ks A
+/// and the normal force Fn0 after the pressing.
+struct Joint45 {
+    nj: Vec3,
+    t: Vec3,
+    kna: f64,
+    ksa: f64,
+    fn0: f64,
+}
+
+/// A pair on the 45° joint with step constants `step` (fixed time step `dt`), ball 1 pressed
+/// along −n̂j by 400 steps of 10 nm (checked: Fn = kn A · 4 µm to 1e-9).
+fn pressed_45_degree_joint(step: StepParams, dt: f64) -> (World, Joint45) {
     let nj = Vec3::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2, 0.0);
-    let t = Vec3::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2, 0.0);
-    let p = joint_params(0.5, 0.0);
-    let mut w = joint_pair(undamped(dt), p, nj, false);
-    let (kna, ksa) = (kn_bar() * area(), ks_bar() * area());
-    // press along −n̂j: 400 steps of 10 nm
+    let j = Joint45 {
+        nj,
+        t: Vec3::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2, 0.0),
+        kna: kn_bar() * area(),
+        ksa: ks_bar() * area(),
+        fn0: kn_bar() * area() * 4e-6,
+    };
+    let mut w = joint_pair(step, joint_params(0.5, 0.0), nj, false);
     w.particles.vel[1] = -nj * (1e-8 / dt);
     w.run(400).unwrap();
-    let fn0 = kna * 4e-6;
     assert_rel(
         w.contacts.joints[0].state.normal_elastic,
-        fn0,
+        j.fn0,
         1e-9,
         "joint normal force",
     );
+    (w, j)
+}
+
+#[test]
+fn t13_joint_at_45_degrees_world() {
+    let dt = 1e-8;
+    let (
+        mut w,
+        Joint45 {
+            t, ksa, fn0, nj, ..
+        },
+    ) = pressed_45_degree_joint(undamped(dt), dt);
     // slide along t: 500 steps of 20 nm (the Coulomb limit is reached after 6 µm)
     let d = 2e-8;
     w.particles.vel[1] = t * (d / dt);
@@ -861,11 +885,6 @@ fn t13_joint_at_45_degrees_world() {
 #[test]
 fn joint_kinematics_contact_point_and_translational() {
     let dt = 1e-8;
-    let nj = Vec3::new(FRAC_1_SQRT_2, FRAC_1_SQRT_2, 0.0);
-    let t = Vec3::new(-FRAC_1_SQRT_2, FRAC_1_SQRT_2, 0.0);
-    let p = joint_params(0.5, 0.0);
-    let (kna, ksa) = (kn_bar() * area(), ks_bar() * area());
-    let fn0 = kna * 4e-6;
     for kinematics in [
         JointKinematics::ContactPoint,
         JointKinematics::Translational,
@@ -874,11 +893,17 @@ fn joint_kinematics_contact_point_and_translational() {
             joint_kinematics: kinematics,
             ..undamped(dt)
         };
-        let mut w = joint_pair(step, p, nj, false);
-        // press along −n̂j by 4 µm, as in T13 (the same in both kinematics)
-        w.particles.vel[1] = -nj * (1e-8 / dt);
-        w.run(400).unwrap();
-        assert_rel(w.contacts.joints[0].state.normal_elastic, fn0, 1e-9, "Fn0");
+        // pressed along −n̂j by 4 µm, as in T13 (the same in both kinematics)
+        let (
+            mut w,
+            Joint45 {
+                nj,
+                t,
+                kna,
+                ksa,
+                fn0,
+            },
+        ) = pressed_45_degree_joint(step, dt);
         // spin ball 1: ωR·Δt = 1 nm per step, 1000 steps (the in-plane travel, 0.71 µm, stays
         // below the μFn/(ksA) = 6 µm where the joint would slip)
         w.particles.vel[1] = Vec3::ZERO;
