@@ -6,6 +6,7 @@
 //!
 //! - [`config`]: material files (TOML, units in the key names): schema, presets, `--set`
 //!   overrides, validation and conversion into the SI types of the library crates.
+//! - [`neper`]: Neper tessellation files (`.tess`) as imported grain cells.
 //! - [`atomic`]: crash-safe file writes (temporary file, sync, rename), used by every writer here.
 //! - [`checkpoint`]: versioned, checksummed binary container for any serde payload.
 //! - [`vtk`]: ParaView files: `.vtu` point clouds, `.vtp` discs, `.pvd` time collections.
@@ -21,6 +22,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod config;
 pub mod error;
+pub mod neper;
 pub mod plot;
 pub mod report;
 pub mod table;

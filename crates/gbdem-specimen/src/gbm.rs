@@ -2,7 +2,7 @@
 //! (physics.md §7 steps 4–5, §15).
 //!
 //! * Each particle takes the grain of the Laguerre cell that holds its centre
-//!   ([`crate::grains`]), and with it the grain's mineral: its density and its linear contact
+//!   ([`crate::grains`]), or of the imported cell ([`ImportedGrains`], a Neper file), and with it the grain's mineral: its density and its linear contact
 //!   material (material slot = mineral index).
 //! * Every contact with gap ≤ the installation gap gets cemented:
 //!   * both particles in one grain → a parallel bond with that mineral's bond parameters;
@@ -21,9 +21,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SpecimenError;
+use crate::grains::imported::ImportedCells;
 use crate::grains::{
     GrainConfig, GrainRegion, GrainSizing, GrainStats, GrainStructure, MineralSpec, Tessellation,
-    build_grains,
+    build_grains, build_grains_from_cells,
 };
 use crate::vessel::Vessel;
 
@@ -160,12 +161,26 @@ pub enum Scatter {
 }
 
 /// Settings of the grain structure.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrainSettings {
-    /// Crystal-size driven or a given grain count.
+    /// Crystal-size driven or a given grain count (not used with imported cells).
     pub sizing: GrainSizing,
-    /// Laguerre (weights from crystal sizes) or plain Voronoi.
+    /// Laguerre (weights from crystal sizes) or plain Voronoi; `Imported` with
+    /// [`GrainSettings::imported`].
     pub tessellation: Tessellation,
+    /// Cells from a tessellation file; when given, no seeds are drawn.
+    #[serde(default)]
+    pub imported: Option<ImportedGrains>,
+}
+
+/// Grains from a tessellation file (a Neper `.tess`) instead of drawn seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImportedGrains {
+    /// The cells, in the specimen's frame (m).
+    pub cells: ImportedCells,
+    /// Mineral index of each cell group: a cell of group k takes mineral
+    /// `group_minerals[k − 1]`. `None`: minerals by volume fraction.
+    pub group_minerals: Option<Vec<u8>>,
 }
 
 /// The full grain-based model (SI units).
@@ -334,6 +349,21 @@ impl GbmModel {
     }
 }
 
+/// Checks that can be made before a packing exists: imported cells must cover `vessel`'s box
+/// shrunk by one largest particle diameter `diameter_max` (m). [`crate::make_specimen`]
+/// runs it first; a caller can run it before creating any output.
+pub fn check_before_genesis(
+    model: &GbmModel,
+    vessel: &Vessel,
+    diameter_max: f64,
+) -> Result<(), SpecimenError> {
+    if let Some(imported) = &model.grains.imported {
+        let b = vessel.bounds();
+        imported.cells.check_covers(b.min, b.max, diameter_max)?;
+    }
+    Ok(())
+}
+
 /// Cut the packing in `world` (made in `vessel`) into grains and cement it with `model`.
 pub fn assemble(
     world: &mut World,
@@ -359,13 +389,18 @@ pub fn assemble(
     let b = vessel.bounds();
     let region = GrainRegion::new(b.min, b.max);
     let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed ^ 0x6772_6169_6e73);
-    let structure: GrainStructure = build_grains(
-        &world.particles.pos,
-        &world.particles.radius,
-        &region,
-        &config,
-        &mut rng,
-    )?;
+    let (pos, radius) = (&world.particles.pos, &world.particles.radius);
+    let structure: GrainStructure = match &model.grains.imported {
+        Some(imported) => build_grains_from_cells(
+            pos,
+            radius,
+            &imported.cells,
+            &config,
+            imported.group_minerals.as_deref(),
+            &mut rng,
+        )?,
+        None => build_grains(pos, radius, &region, &config, &mut rng)?,
+    };
 
     // materials: one slot per mineral, then the interface slot
     let mut mats: Vec<LinearMaterial> = model.minerals.iter().map(|m| m.linear).collect();

@@ -4,7 +4,7 @@ use gbdem_engine::{LinearMaterial, StepParams, TimeStepMode, World};
 use serde::{Deserialize, Serialize};
 
 use crate::error::SpecimenError;
-use crate::gbm::{GbmModel, GbmReport, GrainMap, assemble};
+use crate::gbm::{GbmModel, GbmReport, GrainMap, assemble, check_before_genesis};
 use crate::packing::{PackingParams, PackingReport, make_packing};
 use crate::vessel::Vessel;
 
@@ -60,6 +60,7 @@ pub fn make_specimen(
     seed: u64,
 ) -> Result<Specimen, SpecimenError> {
     model.validate()?;
+    check_before_genesis(model, vessel, packing.diameter_max)?;
     let (mut world, packing_report) = make_packing(vessel, packing, seed)?;
     for w in &mut world.walls {
         w.material = platen;

@@ -53,6 +53,7 @@ fn model(scatter: Scatter, boundary: BoundaryModel) -> GbmModel {
         grains: GrainSettings {
             sizing: GrainSizing::CrystalSize,
             tessellation: Tessellation::Laguerre,
+            imported: None,
         },
         install_gap: 0.0,
         scatter,

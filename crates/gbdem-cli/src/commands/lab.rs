@@ -328,6 +328,13 @@ fn start(
     }
     if let Some(s) = &args.specimen {
         specimen::load(s)?;
+    } else {
+        if command != "brazilian" {
+            specimen::check(&model, false)?;
+        }
+        if matches!(command, "brazilian" | "characterize") {
+            specimen::check(&model, true)?;
+        }
     }
     for &c in &confinements {
         if !(c >= 0.0) {

@@ -18,6 +18,15 @@ pub const SPECIMEN_FILE: &str = "specimen.gbdem";
 /// Checkpoint kind of a specimen.
 pub const SPECIMEN_KIND: &str = "specimen";
 
+/// The checks of `model` that need no packing (imported grain cells cover the vessel), for
+/// the main vessel or the Brazilian disc: run before any output folder is made.
+pub fn check(model: &Model, disc: bool) -> Result<()> {
+    let c = &model.config;
+    let vessel = if disc { c.brazilian_disc } else { c.vessel };
+    gbdem_specimen::gbm::check_before_genesis(&c.gbm, &vessel, c.packing.diameter_max)
+        .map_err(specimen_error)
+}
+
 /// Build the specimen of `model`: the main vessel, or the Brazilian disc.
 pub fn build(model: &Model, disc: bool) -> Result<Specimen> {
     let c = &model.config;
@@ -113,6 +122,7 @@ pub fn summary(s: &Specimen, model: &Model) -> serde_json::Value {
 /// Run the command.
 pub fn run(args: &SpecimenArgs) -> Result<()> {
     let model = load_model(&args.model)?;
+    check(&model, args.disc)?;
     let kind = if args.disc { "disc" } else { "specimen" };
     let dir = prepare_out(
         &args.out.out,

@@ -57,3 +57,79 @@ fn quick_specimen_lands_within_tolerance_and_is_thread_independent() {
         assert!(a.join(f).exists(), "{f} missing");
     }
 }
+
+/// A material file in `dir` that cuts the quick specimen with the 4 × 4 × 8 box grid of
+/// `tests/data/box-grid-4x4x8.tess` (5 mm cells, shifted onto the 20 × 40 mm cylinder),
+/// with `extra` lines added to `[grains]`.
+fn tess_material(dir: &Path, extra: &str) -> PathBuf {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/box-grid-4x4x8.tess");
+    std::fs::copy(&data, dir.join("grid.tess")).unwrap();
+    let preset = String::from_utf8(run(&["preset", "mudstone"]).stdout).unwrap();
+    let grains = format!(
+        "tessellation = \"file\"\ntessellation_file = \"grid.tess\"\n\
+         tessellation_scale_mm = 5.0\ntessellation_offset_mm = [-10.0, -10.0, 0.0]\n{extra}"
+    );
+    let text = preset.replacen("tessellation = \"laguerre\"\n", &grains, 1);
+    assert_ne!(
+        text, preset,
+        "the preset's [grains] has tessellation = \"laguerre\""
+    );
+    let path = dir.join("rock.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_neper_tessellation_file_cuts_the_grains() {
+    let dir = temp_dir("neper");
+    // cells in groups 1, 2, 3 in turn → clay, quartz, feldspar
+    let material = tess_material(
+        &dir,
+        "group_minerals = [\"clay\", \"quartz\", \"feldspar\"]\n",
+    );
+    let out = make(&dir, "grid", &["--config", material.to_str().unwrap()]);
+    let s = json(&out.join("summary.json"));
+    // every 5 mm box that the cylinder (r = 10 mm) reaches holds particles: the 4 corner
+    // columns of a 4 × 4 grid are cut by the circle but still hold centres
+    assert_eq!(s["grains"].as_u64(), Some(128), "{s}");
+    let g = &s["grains_per_mineral"];
+    assert_eq!(g["clay"].as_u64(), Some(43));
+    assert_eq!(g["quartz"].as_u64(), Some(43));
+    assert_eq!(g["feldspar"].as_u64(), Some(42));
+    assert_eq!(g["other"].as_u64(), Some(0));
+    assert!(s["smooth_joints"].as_u64().unwrap() > 0);
+
+    // without a group map the minerals follow the volume fractions
+    let material = tess_material(&dir, "");
+    let out = make(&dir, "fractions", &["--config", material.to_str().unwrap()]);
+    let s = json(&out.join("summary.json"));
+    for (m, f) in [("quartz", 0.384), ("feldspar", 0.165), ("clay", 0.419)] {
+        let got = s["mineral_fractions"][m].as_f64().unwrap();
+        assert!((got - f).abs() < 0.02, "{m}: {got} vs {f}");
+    }
+
+    // a tessellation that does not cover the specimen: exit 2 before any genesis, both
+    // boxes named, no folder
+    let material = tess_material(&dir, "");
+    let text = std::fs::read_to_string(&material)
+        .unwrap()
+        .replace("[-10.0, -10.0, 0.0]", "[0.0, 0.0, 0.0]");
+    std::fs::write(&material, text).unwrap();
+    let o = run(&[
+        "specimen",
+        "--quick",
+        "--quiet",
+        "--config",
+        material.to_str().unwrap(),
+        "--out",
+        dir.join("outside").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("does not cover the specimen"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("grid.tess"), "{}", stderr(&o));
+    assert!(!dir.join("outside").exists());
+}

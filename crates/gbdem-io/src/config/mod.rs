@@ -218,14 +218,18 @@ impl MaterialFile {
     }
 
     /// The file as TOML text with every default written out, for the run folder. A relative
-    /// `lab.curve_csv` is written as an absolute path, so the copy works from any folder;
-    /// reading the text back gives the same [`ResolvedConfig`].
+    /// `lab.curve_csv` or `grains.tessellation_file` is written as an absolute path, so the
+    /// copy works from any folder; reading the text back gives the same [`ResolvedConfig`].
     pub fn to_toml_string(&self) -> Result<String, ConfigError> {
         let mut copy = self.clone();
-        if let Some(p) = resolve::resolve_curve_path(&self.origin, &self.lab)
-            .map_err(|i| i.in_file(&self.origin))?
-        {
+        let in_file = |i: error::Issue| i.in_file(&self.origin);
+        if let Some(p) = resolve::resolve_curve_path(&self.origin, &self.lab).map_err(in_file)? {
             copy.lab.curve_csv = Some(p.to_string_lossy().into_owned());
+        }
+        if let Some(p) =
+            resolve::resolve_tessellation_path(&self.origin, &self.grains).map_err(in_file)?
+        {
+            copy.grains.tessellation_file = Some(p.to_string_lossy().into_owned());
         }
         let body = toml::to_string(&copy).map_err(|e| {
             ConfigError::new(

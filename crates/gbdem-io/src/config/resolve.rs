@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use gbdem_engine::{JointKinematics, LinearMaterial};
 use gbdem_specimen::gbm::{
-    BondModel, BoundaryModel, GbmModel, GrainSettings, InterfaceModel, JointNormal,
+    BondModel, BoundaryModel, GbmModel, GrainSettings, ImportedGrains, InterfaceModel, JointNormal,
     JointStiffnessRule, MineralModel, Scatter,
 };
 use gbdem_specimen::grains::{GrainSizing, Tessellation};
@@ -28,9 +28,9 @@ use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
 
 use super::error::{ConfigError, Issue};
 use super::schema::{
-    BoundaryKind, GrainSizingKind, JointKinematicsKind, JointNormalKind, LabSection, MaterialFile,
-    PaperSection, ScatterKind, Shape, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind,
-    TessellationKind, VesselSpec,
+    BoundaryKind, GrainSizingKind, GrainsSection, JointKinematicsKind, JointNormalKind, LabSection,
+    MaterialFile, PaperSection, ScatterKind, Shape, SizeDistributionKind, SpeedAppliesTo,
+    StiffnessRuleKind, TessellationKind, VesselSpec,
 };
 use crate::plot::Rgb;
 
@@ -266,21 +266,107 @@ pub(crate) fn resolve_curve_path(
     origin: &Path,
     lab: &LabSection,
 ) -> Result<Option<PathBuf>, Issue> {
-    let Some(c) = &lab.curve_csv else {
-        return Ok(None);
-    };
-    let p = Path::new(c);
+    lab.curve_csv
+        .as_deref()
+        .map(|c| absolute_from(origin, "lab.curve_csv", c))
+        .transpose()
+}
+
+/// `grains.tessellation_file` as an absolute path (relative ones from the material file's
+/// folder), if given.
+pub(crate) fn resolve_tessellation_path(
+    origin: &Path,
+    grains: &GrainsSection,
+) -> Result<Option<PathBuf>, Issue> {
+    grains
+        .tessellation_file
+        .as_deref()
+        .map(|f| absolute_from(origin, "grains.tessellation_file", f))
+        .transpose()
+}
+
+/// `path` (the value of `key`) as an absolute path; a relative one is taken from the folder
+/// of the material file `origin`.
+fn absolute_from(origin: &Path, key: &str, path: &str) -> Result<PathBuf, Issue> {
+    let p = Path::new(path);
     let joined = if p.is_absolute() {
         p.to_path_buf()
     } else {
         origin.parent().unwrap_or(Path::new("")).join(p)
     };
-    std::path::absolute(&joined).map(Some).map_err(|e| {
+    std::path::absolute(&joined).map_err(|e| {
         Issue::new(
-            "lab.curve_csv",
+            key,
             format!("cannot make {} absolute: {e}", joined.display()),
         )
     })
+}
+
+impl MaterialFile {
+    /// The cells of `grains.tessellation_file`, scaled and shifted into the specimen frame,
+    /// and the group → mineral map of `grains.group_minerals`.
+    fn imported_grains(&self, minerals: &[MineralModel]) -> Result<ImportedGrains, Issue> {
+        let g = &self.grains;
+        let key = "grains.tessellation_file";
+        let path = resolve_tessellation_path(&self.origin, g)?.ok_or_else(|| {
+            Issue::new(
+                key,
+                "missing: a Neper .tess file is required with grains.tessellation = \"file\"",
+            )
+        })?;
+        let scale = g.tessellation_scale_mm.unwrap_or(1.0);
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(Issue::new(
+                "grains.tessellation_scale_mm",
+                format!("expected a length > 0 (mm per file unit), got {scale}"),
+            ));
+        }
+        let offset = g.tessellation_offset_mm.unwrap_or([0.0; 3]);
+        if offset.iter().any(|v| !v.is_finite()) {
+            return Err(Issue::new(
+                "grains.tessellation_offset_mm",
+                format!("expected three finite lengths in mm, got {offset:?}"),
+            ));
+        }
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Issue::new(key, format!("cannot read {}: {e}", path.display())))?;
+        let cells = crate::neper::parse_tess(
+            &text,
+            &path.display().to_string(),
+            scale * MM,
+            glam::DVec3::from_array(offset) * MM,
+        )
+        .map_err(|e| Issue::new(key, e.to_string()))?;
+        let group_minerals = match &g.group_minerals {
+            None => None,
+            Some(names) => Some(
+                names
+                    .iter()
+                    .map(|n| {
+                        minerals
+                            .iter()
+                            .position(|m| &m.name == n)
+                            .map(|i| i as u8)
+                            .ok_or_else(|| {
+                                let known: Vec<&str> =
+                                    minerals.iter().map(|m| m.name.as_str()).collect();
+                                Issue::new(
+                                    "grains.group_minerals",
+                                    format!(
+                                        "expected names of [minerals.*] ({}), found `{n}`",
+                                        known.join(", ")
+                                    ),
+                                )
+                            })
+                    })
+                    .collect::<Result<Vec<u8>, Issue>>()?,
+            ),
+        };
+        Ok(ImportedGrains {
+            cells,
+            group_minerals,
+        })
+    }
 }
 
 fn specimen_issue(e: SpecimenError) -> Issue {
@@ -396,6 +482,11 @@ impl MaterialFile {
             tessellation: match self.grains.tessellation {
                 TessellationKind::Laguerre => Tessellation::Laguerre,
                 TessellationKind::Voronoi => Tessellation::Voronoi,
+                TessellationKind::File => Tessellation::Imported,
+            },
+            imported: match self.grains.tessellation {
+                TessellationKind::File => Some(self.imported_grains(&minerals)?),
+                _ => None,
             },
         };
         let sc = &self.scatter;

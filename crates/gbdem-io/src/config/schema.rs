@@ -314,6 +314,9 @@ pub enum TessellationKind {
     Laguerre,
     /// `"voronoi"`: plain Voronoi.
     Voronoi,
+    /// `"file"`: the cells of a Neper tessellation file (`grains.tessellation_file`); no
+    /// seeds are drawn and `grains.sizing` is not used.
+    File,
 }
 
 /// What cements grain boundaries (`grains.boundary` key, physics.md §15 ambiguity 1).
@@ -336,10 +339,26 @@ pub struct GrainsSection {
     /// Total number of grains, required (≥ 1) with `sizing = "count"`, ignored otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub count: Option<u64>,
-    /// `"laguerre"` (default) or `"voronoi"`.
+    /// `"laguerre"` (default), `"voronoi"` or `"file"`.
     pub tessellation: TessellationKind,
     /// `"smooth-joint"` (default) or `"parallel-bond"` (ambiguity 1).
     pub boundary: BoundaryKind,
+    /// Neper tessellation file (`.tess`, e.g. from `neper -T`), required with
+    /// `tessellation = "file"`: every particle takes the cell that holds its centre.
+    /// A relative path is taken from the material file's folder.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tessellation_file: Option<String>,
+    /// Length of one unit of the tessellation file, mm (default 1: the file is in mm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tessellation_scale_mm: Option<f64>,
+    /// Shift [x, y, z] added to the scaled tessellation, mm (default [0, 0, 0]). The
+    /// cylinder specimen is centred on the z axis with its base at z = 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tessellation_offset_mm: Option<[f64; 3]>,
+    /// Mineral of each cell group of the tessellation file (Neper `*group`): a cell of
+    /// group k takes the k-th name. Without it the minerals follow the volume fractions.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group_minerals: Option<Vec<String>>,
 }
 
 fn one() -> f64 {

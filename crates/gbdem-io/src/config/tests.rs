@@ -931,3 +931,93 @@ fn genesis_contact_modulus_defaults_to_the_mineral_mean_and_can_be_fixed() {
     assert!(e.to_string().contains("-1"), "{e}");
     error(&["genesis.contact_kratio=0"], "genesis.contact_kratio");
 }
+
+// ---------------------------------------------------------------- imported tessellations
+
+/// The preset as a file in `dir` with a 4 × 4 × 8 grid of 5 mm boxes (`grid.tess`, covering
+/// the quick 20 × 40 mm cylinder after a −10 mm shift in x and y) and `lines` added to
+/// `[grains]`.
+fn with_tess(dir: &Path, lines: &str) -> Result<ResolvedConfig, ConfigError> {
+    std::fs::write(
+        dir.join("grid.tess"),
+        crate::neper::tests::box_grid_tess(4, 4, 8),
+    )
+    .unwrap();
+    let mut t = table();
+    let extra: Table = toml::from_str(lines).unwrap();
+    sub(&mut t, &["grains"]).extend(extra);
+    let path = dir.join("rock.toml");
+    std::fs::write(&path, toml::to_string(&t).unwrap()).unwrap();
+    MaterialFile::load(&path)?.resolve()
+}
+
+#[test]
+fn a_tessellation_file_resolves_into_cells_relative_to_the_material_file() {
+    let dir = TempDir::new();
+    let r = with_tess(
+        dir.path(),
+        "tessellation = \"file\"\ntessellation_file = \"grid.tess\"\ntessellation_scale_mm = 5.0\n\
+         tessellation_offset_mm = [-10.0, -10.0, 0.0]\ngroup_minerals = [\"clay\", \"quartz\", \"other\"]",
+    )
+    .unwrap();
+    let g = &r.gbm.grains;
+    assert_eq!(
+        g.tessellation,
+        gbdem_specimen::grains::Tessellation::Imported
+    );
+    let imp = g.imported.as_ref().unwrap();
+    assert_eq!(imp.cells.cells.len(), 128);
+    assert_eq!(imp.group_minerals.as_deref(), Some(&[2u8, 0, 3][..]));
+    let (lo, hi) = imp.cells.bounds();
+    assert!(
+        (lo - glam::DVec3::new(-0.01, -0.01, 0.0)).length() < 1e-15,
+        "{lo}"
+    );
+    assert!(
+        (hi - glam::DVec3::new(0.01, 0.01, 0.04)).length() < 1e-15,
+        "{hi}"
+    );
+    assert!(imp.cells.source.ends_with("grid.tess"));
+    // the run folder's copy names the file absolutely, so it resolves from anywhere
+    let text = MaterialFile::load(dir.path().join("rock.toml"))
+        .unwrap()
+        .to_toml_string()
+        .unwrap();
+    let again = MaterialFile::from_str(&text, "/elsewhere/material.toml").unwrap();
+    assert_eq!(again.resolve().unwrap().gbm, r.gbm);
+}
+
+#[test]
+fn tessellation_file_mistakes_name_the_key() {
+    let dir = TempDir::new();
+    let check = |lines: &str, key: &str, text: &str| {
+        let e = with_tess(dir.path(), lines).unwrap_err();
+        assert_eq!(e.key, key, "{e}");
+        assert!(e.to_string().contains(text), "{e}");
+    };
+    check(
+        "tessellation = \"file\"",
+        "grains.tessellation_file",
+        "required",
+    );
+    check(
+        "tessellation = \"file\"\ntessellation_file = \"none.tess\"",
+        "grains.tessellation_file",
+        "cannot read",
+    );
+    check(
+        "tessellation = \"file\"\ntessellation_file = \"rock.toml\"",
+        "grains.tessellation_file",
+        "line 1: expected a Neper tessellation",
+    );
+    check(
+        "tessellation = \"file\"\ntessellation_file = \"grid.tess\"\ntessellation_scale_mm = 0.0",
+        "grains.tessellation_scale_mm",
+        "expected a length > 0",
+    );
+    check(
+        "tessellation = \"file\"\ntessellation_file = \"grid.tess\"\ngroup_minerals = [\"mica\"]",
+        "grains.group_minerals",
+        "found `mica`",
+    );
+}

@@ -27,6 +27,7 @@
 //! reduction runs sequentially in index order.
 
 mod assign;
+pub mod imported;
 mod relabel;
 mod seeds;
 mod stats;
@@ -139,6 +140,10 @@ pub enum Tessellation {
     Laguerre,
     /// Plain Voronoi tessellation: all weights are 0.
     Voronoi,
+    /// Convex cells read from a file ([`imported::ImportedCells`], built by
+    /// [`build_grains_from_cells`]); no seeds are drawn. [`build_grains`] treats it as
+    /// `Laguerre`.
+    Imported,
 }
 
 /// Axis-aligned box in which seeds are drawn uniformly, m. The caller passes the
@@ -305,6 +310,11 @@ pub struct GrainStructure {
     pub tessellation: Tessellation,
     /// Statistics.
     pub stats: GrainStats,
+    /// Facet normals of imported cells, (a, b, unit normal from a to b) with a < b,
+    /// sorted: the face the two cells share. Empty for generated grains, whose facet
+    /// normals follow from the seeds.
+    #[serde(default)]
+    pub facet_normals: Vec<(u32, u32, DVec3)>,
 }
 
 impl GrainStructure {
@@ -331,7 +341,17 @@ impl GrainStructure {
     /// exactly parallel to the seed-to-seed direction and exactly antisymmetric.
     /// Errors if a grain id is out of range or the two seeds coincide
     /// (which includes a == b).
+    ///
+    /// For imported cells that share a face, it is that face's normal instead
+    /// ([`GrainStructure::facet_normals`]).
     pub fn boundary_normal(&self, a: u32, b: u32) -> Result<DVec3, GrainError> {
+        let (lo, hi, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+        if let Ok(k) = self
+            .facet_normals
+            .binary_search_by(|&(x, y, _)| (x, y).cmp(&(lo, hi)))
+        {
+            return Ok(self.facet_normals[k].2 * sign);
+        }
         Ok(self.boundary_plane(a, b)?.normal)
     }
 
@@ -462,6 +482,50 @@ pub enum GrainError {
         /// Second grain.
         b: u32,
     },
+    /// An imported cell is not a valid closed polyhedron.
+    #[error("tessellation cell {id}: {reason}")]
+    InvalidCell {
+        /// Cell id in the source file.
+        id: u32,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Particle centres lie outside every imported cell by more than their radius.
+    #[error(
+        "{count} of {total} particle centres (first: particle {first}) lie outside the tessellation in {file}: {boxes}"
+    )]
+    OutsideTessellation {
+        /// The tessellation's source file.
+        file: String,
+        /// Particles outside.
+        count: usize,
+        /// All particles.
+        total: usize,
+        /// Index of the first one outside.
+        first: usize,
+        /// The cells' box and the particle centres' box.
+        boxes: Box<imported::BoxPair>,
+    },
+    /// The imported cells do not cover the vessel.
+    #[error("the tessellation in {file} does not cover the specimen: {boxes}")]
+    TessellationTooSmall {
+        /// The tessellation's source file.
+        file: String,
+        /// The cells' box and the vessel's box.
+        boxes: Box<imported::BoxPair>,
+    },
+    /// A cell's group has no mineral in the group → mineral map.
+    #[error(
+        "tessellation cell {cell} has group {group}, but grains.group_minerals names {groups} minerals for groups 1..={groups}"
+    )]
+    UnmappedGroup {
+        /// Cell id in the source file.
+        cell: u32,
+        /// Its group (None shown as 0).
+        group: u32,
+        /// Length of the map.
+        groups: usize,
+    },
     /// After relabelling, a mineral fraction is still too far from its target.
     #[error(
         "mineral `{name}`: achieved volume fraction {achieved:.4} is more than {tolerance} from the target {target:.4} (too few or too coarse grains?)"
@@ -500,6 +564,18 @@ fn validate_particles(centres: &[DVec3], radii: &[f64]) -> Result<(), GrainError
     Ok(())
 }
 
+/// The checks shared by both builders; returns the normalised fraction targets.
+fn validate_inputs(
+    centres: &[DVec3],
+    radii: &[f64],
+    config: &GrainConfig,
+) -> Result<Vec<f64>, GrainError> {
+    validate_particles(centres, radii)?;
+    validate_tolerance("fraction_goal", config.fraction_goal)?;
+    validate_tolerance("max_fraction_error", config.max_fraction_error)?;
+    seeds::normalised_fractions(&config.minerals)
+}
+
 fn validate_tolerance(name: &'static str, value: f64) -> Result<(), GrainError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
@@ -527,10 +603,7 @@ pub fn build_grains(
     config: &GrainConfig,
     rng: &mut ChaCha8Rng,
 ) -> Result<GrainStructure, GrainError> {
-    validate_particles(centres, radii)?;
-    validate_tolerance("fraction_goal", config.fraction_goal)?;
-    validate_tolerance("max_fraction_error", config.max_fraction_error)?;
-    let targets = seeds::normalised_fractions(&config.minerals)?;
+    let targets = validate_inputs(centres, radii, config)?;
 
     let (mut all_seeds, plan) = seeds::generate_with_plan(
         region,
@@ -597,46 +670,93 @@ pub fn build_grains(
     } else {
         Tessellation::Laguerre
     };
+    let seed_mineral: Vec<u8> = all_seeds.iter().map(|s| s.mineral).collect();
+    finish(
+        Raw {
+            seeds: all_seeds,
+            assignment: raw,
+            seeds_generated,
+            tessellation,
+        },
+        radii,
+        config,
+        &targets,
+        |_, _| Ok(Labels::Relabel(seed_mineral)),
+    )
+    .map(|(structure, _)| structure)
+}
 
-    // Drop empty seeds; renumber compactly in seed order.
-    let mut count = vec![0u32; all_seeds.len()];
-    for &g in &raw {
+/// A tessellation's raw result before empty cells are dropped.
+struct Raw {
+    seeds: Vec<Seed>,
+    assignment: Vec<u32>,
+    seeds_generated: usize,
+    tessellation: Tessellation,
+}
+
+/// How grains get their minerals.
+enum Labels {
+    /// One mineral per raw seed, then relabelled to the fraction targets.
+    Relabel(Vec<u8>),
+    /// One mineral per kept grain, final (taken from the source).
+    Fixed(Vec<u8>),
+}
+
+/// Drop empty seeds, renumber compactly in seed order, give the grains their minerals
+/// (`labels` gets the kept raw seed indices and the grains' particle volumes), compute
+/// the statistics and check the fractions. Also returns the raw index of every kept grain.
+fn finish(
+    raw: Raw,
+    radii: &[f64],
+    config: &GrainConfig,
+    targets: &[f64],
+    labels: impl FnOnce(&[usize], &[f64]) -> Result<Labels, GrainError>,
+) -> Result<(GrainStructure, Vec<usize>), GrainError> {
+    let mut count = vec![0u32; raw.seeds.len()];
+    for &g in &raw.assignment {
         count[g as usize] += 1;
     }
-    let mut new_id = vec![u32::MAX; all_seeds.len()];
-    let mut seeds_kept = Vec::new();
-    for (i, seed) in all_seeds.iter().enumerate() {
-        if count[i] > 0 {
-            new_id[i] = seeds_kept.len() as u32;
-            seeds_kept.push(*seed);
+    let mut new_id = vec![u32::MAX; raw.seeds.len()];
+    let mut kept = Vec::new();
+    for (i, c) in count.iter().enumerate() {
+        if *c > 0 {
+            new_id[i] = kept.len() as u32;
+            kept.push(i);
         }
     }
-    let particle_grain: Vec<u32> = raw.iter().map(|&g| new_id[g as usize]).collect();
+    let particle_grain: Vec<u32> = raw.assignment.iter().map(|&g| new_id[g as usize]).collect();
+    let seeds_kept: Vec<Seed> = kept.iter().map(|&i| raw.seeds[i]).collect();
 
     let mut grain_volume = vec![0.0f64; seeds_kept.len()];
     for (&g, &r) in particle_grain.iter().zip(radii) {
         grain_volume[g as usize] += sphere_volume(r);
     }
-    let initial_mineral: Vec<u8> = seeds_kept.iter().map(|s| s.mineral).collect();
-    let mut grain_mineral = initial_mineral.clone();
-    relabel::balance(
-        &grain_volume,
-        &mut grain_mineral,
-        &targets,
-        config.fraction_goal,
-    );
+    let (initial_mineral, grain_mineral, check) = match labels(&kept, &grain_volume)? {
+        Labels::Relabel(per_seed) => {
+            let initial: Vec<u8> = kept.iter().map(|&i| per_seed[i]).collect();
+            let mut grain_mineral = initial.clone();
+            relabel::balance(
+                &grain_volume,
+                &mut grain_mineral,
+                targets,
+                config.fraction_goal,
+            );
+            (initial, grain_mineral, true)
+        }
+        Labels::Fixed(m) => (m.clone(), m, false),
+    };
 
     let stats = stats::compute(&stats::StatsInput {
         names: &config.minerals,
-        targets: &targets,
+        targets,
         particle_grain: &particle_grain,
         grain_volume: &grain_volume,
         initial_mineral: &initial_mineral,
         grain_mineral: &grain_mineral,
-        seeds_generated,
+        seeds_generated: raw.seeds_generated,
     });
 
-    for m in &stats.minerals {
+    for m in stats.minerals.iter().filter(|_| check) {
         if (m.achieved_fraction - m.target_fraction).abs() > config.max_fraction_error {
             return Err(GrainError::FractionsNotReached {
                 name: m.name.clone(),
@@ -647,14 +767,124 @@ pub fn build_grains(
         }
     }
 
-    Ok(GrainStructure {
+    let structure = GrainStructure {
         seeds: seeds_kept,
         particle_grain,
         grain_mineral,
         mineral_names: config.minerals.iter().map(|m| m.name.clone()).collect(),
-        tessellation,
+        tessellation: raw.tessellation,
         stats,
-    })
+        facet_normals: Vec::new(),
+    };
+    Ok((structure, kept))
+}
+
+/// Builds the grain structure of a packing from imported cells
+/// ([`imported::ImportedCells`]) instead of drawn seeds.
+///
+/// * Each particle takes the cell that holds its centre ([`imported::assign_to_cells`]);
+///   cells that hold no centre are dropped and the rest renumbered in file order.
+/// * `group_minerals`: if given, a cell of group k (1-based) becomes mineral
+///   `group_minerals[k − 1]` and no relabelling takes place (the fractions are then
+///   only reported against the targets); a cell without a group or with a group past
+///   the map is an error. Otherwise the minerals follow the volume fractions
+///   ([`imported::minerals_by_fraction`] with `rng`, then the relabelling of
+///   [`GrainConfig::fraction_goal`], checked against
+///   [`GrainConfig::max_fraction_error`]).
+/// * The grain seeds are the cells' generators with weight 0 and the cell's
+///   equivalent-sphere diameter (6V/π)^⅓; boundary normals are the shared faces' normals
+///   ([`GrainStructure::facet_normals`]).
+///
+/// `config.sizing` and `config.tessellation` are not used.
+pub fn build_grains_from_cells(
+    centres: &[DVec3],
+    radii: &[f64],
+    cells: &imported::ImportedCells,
+    config: &GrainConfig,
+    group_minerals: Option<&[u8]>,
+    rng: &mut ChaCha8Rng,
+) -> Result<GrainStructure, GrainError> {
+    let targets = validate_inputs(centres, radii, config)?;
+    let assignment = imported::assign_to_cells(centres, radii, cells)?;
+    let seeds: Vec<Seed> = cells
+        .cells
+        .iter()
+        .map(|c| Seed {
+            position: c.seed,
+            weight: 0.0,
+            diameter: (6.0 * c.volume.max(0.0) / std::f64::consts::PI).cbrt(),
+            mineral: 0,
+        })
+        .collect();
+    let raw = Raw {
+        seeds_generated: seeds.len(),
+        seeds,
+        assignment,
+        tessellation: Tessellation::Imported,
+    };
+    let n_min = config.minerals.len();
+    let (mut structure, kept) = finish(raw, radii, config, &targets, |kept, volume| {
+        let Some(map) = group_minerals else {
+            let per_grain = imported::minerals_by_fraction(volume, &targets, rng);
+            let mut per_seed = vec![0u8; cells.cells.len()];
+            for (&i, &m) in kept.iter().zip(&per_grain) {
+                per_seed[i] = m;
+            }
+            return Ok(Labels::Relabel(per_seed));
+        };
+        kept.iter()
+            .map(|&i| {
+                let c = &cells.cells[i];
+                let group = c.group.unwrap_or(0);
+                let unmapped = GrainError::UnmappedGroup {
+                    cell: c.id,
+                    group,
+                    groups: map.len(),
+                };
+                let m = (group as usize)
+                    .checked_sub(1)
+                    .and_then(|k| map.get(k))
+                    .ok_or(unmapped)?;
+                if *m as usize >= n_min {
+                    return Err(GrainError::UnmappedGroup {
+                        cell: c.id,
+                        group,
+                        groups: map.len(),
+                    });
+                }
+                Ok(*m)
+            })
+            .collect::<Result<Vec<u8>, _>>()
+            .map(Labels::Fixed)
+    })?;
+    structure.facet_normals = facet_normals(cells, &kept);
+    Ok(structure)
+}
+
+/// The shared faces of the kept cells (`kept[g]` = raw cell index of grain g): for every
+/// face id listed by exactly two kept cells, (a, b, normal from a to b) with a < b, sorted.
+fn facet_normals(cells: &imported::ImportedCells, kept: &[usize]) -> Vec<(u32, u32, DVec3)> {
+    let mut by_face: std::collections::BTreeMap<u32, Vec<(u32, DVec3)>> = Default::default();
+    for (g, &i) in kept.iter().enumerate() {
+        for p in &cells.cells[i].planes {
+            by_face
+                .entry(p.face)
+                .or_default()
+                .push((g as u32, p.normal));
+        }
+    }
+    let mut out: Vec<(u32, u32, DVec3)> = by_face
+        .values()
+        .filter(|v| v.len() == 2)
+        .map(|v| {
+            let ((a, na), (b, _)) = (v[0], v[1]);
+            if a < b { (a, b, na) } else { (b, a, -na) }
+        })
+        .filter(|(a, b, _)| a != b)
+        .collect();
+    out.sort_by_key(|x| (x.0, x.1));
+    out.dedup_by(|x, y| (x.0, x.1) == (y.0, y.1));
+    out
 }
 
 /// Sphere volume 4/3 π r³, m³.
