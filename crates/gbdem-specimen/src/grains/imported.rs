@@ -692,6 +692,158 @@ mod tests {
         assert!(e.to_string().contains("group 3"), "{e}");
     }
 
+    /// Clip the convex polyhedron `faces` (polygons with their face ids) to n·x ≤ d; the
+    /// cap gets face id `id`.
+    fn clip(faces: Vec<(u32, Vec<DVec3>)>, n: DVec3, d: f64, id: u32) -> Vec<(u32, Vec<DVec3>)> {
+        let mut out = Vec::new();
+        let mut cap: Vec<DVec3> = Vec::new();
+        for (fid, poly) in faces {
+            let mut kept = Vec::new();
+            for k in 0..poly.len() {
+                let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+                let (da, db) = (n.dot(a) - d, n.dot(b) - d);
+                if da <= 0.0 {
+                    kept.push(a);
+                }
+                if (da < 0.0) != (db < 0.0) && da != db {
+                    let x = a + (b - a) * (da / (da - db));
+                    kept.push(x);
+                    cap.push(x);
+                }
+            }
+            if kept.len() >= 3 {
+                out.push((fid, kept));
+            }
+        }
+        if cap.len() >= 3 {
+            let c = cap.iter().copied().sum::<DVec3>() / cap.len() as f64;
+            let u = (cap[0] - c).normalize();
+            let v = n.cross(u);
+            cap.sort_by(|a, b| {
+                let ta = (*a - c).dot(v).atan2((*a - c).dot(u));
+                let tb = (*b - c).dot(v).atan2((*b - c).dot(u));
+                ta.total_cmp(&tb)
+            });
+            cap.dedup_by(|a, b| (*a - *b).length() < 1e-12);
+            out.push((id, cap));
+        }
+        out
+    }
+
+    /// The Laguerre cells of `seeds` with power weights `weights` in the unit cube, built by
+    /// clipping the cube with every radical plane; the face between seeds i < j has id
+    /// 1000 + i·n + j.
+    fn laguerre_cells(seeds: &[DVec3], weights: &[f64]) -> ImportedCells {
+        let n = seeds.len() as u32;
+        let mut cells = Vec::new();
+        for (i, &si) in seeds.iter().enumerate() {
+            let c = |x: bool, y: bool, z: bool| {
+                DVec3::new(x as u8 as f64, y as u8 as f64, z as u8 as f64)
+            };
+            let (f, t) = (false, true);
+            // the cube's sides: each cell's own face ids, as in a Neper file
+            let side = 1 + 6 * i as u32;
+            let mut poly: Vec<(u32, Vec<DVec3>)> = vec![
+                (side, vec![c(f, f, f), c(f, t, f), c(f, t, t), c(f, f, t)]),
+                (
+                    side + 1,
+                    vec![c(t, f, f), c(t, t, f), c(t, t, t), c(t, f, t)],
+                ),
+                (
+                    side + 2,
+                    vec![c(f, f, f), c(t, f, f), c(t, f, t), c(f, f, t)],
+                ),
+                (
+                    side + 3,
+                    vec![c(f, t, f), c(t, t, f), c(t, t, t), c(f, t, t)],
+                ),
+                (
+                    side + 4,
+                    vec![c(f, f, f), c(t, f, f), c(t, t, f), c(f, t, f)],
+                ),
+                (
+                    side + 5,
+                    vec![c(f, f, t), c(t, f, t), c(t, t, t), c(f, t, t)],
+                ),
+            ];
+            for (j, &sj) in seeds.iter().enumerate().filter(|&(j, _)| j != i) {
+                // |x − si|² − wi = |x − sj|² − wj
+                let len = (sj - si).length();
+                let normal = (sj - si) / len;
+                let d = (sj.length_squared() - si.length_squared() + weights[i] - weights[j])
+                    / (2.0 * len);
+                let (a, b) = (i.min(j) as u32, i.max(j) as u32);
+                poly = clip(poly, normal, d, 1000 + a * n + b);
+            }
+            let faces: Vec<FacePolygon> = poly
+                .into_iter()
+                .map(|(id, vertices)| {
+                    // the plane from the polygon itself, as a file would give it
+                    let c = vertices.iter().copied().sum::<DVec3>() / vertices.len() as f64;
+                    let mut a = DVec3::ZERO;
+                    for k in 0..vertices.len() {
+                        a += vertices[k].cross(vertices[(k + 1) % vertices.len()]);
+                    }
+                    let normal = a.normalize();
+                    FacePolygon {
+                        id,
+                        offset: normal.dot(c),
+                        normal,
+                        vertices,
+                    }
+                })
+                .collect();
+            cells.push(ImportedCell::from_faces(i as u32 + 1, si, None, &faces).unwrap());
+        }
+        ImportedCells {
+            source: "voronoi".into(),
+            cells,
+        }
+    }
+
+    #[test]
+    fn laguerre_cells_assign_as_the_least_power_distance_and_share_radical_faces() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut unit = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let seeds: Vec<DVec3> = (0..40)
+            .map(|_| DVec3::new(unit(), unit(), unit()))
+            .collect();
+        // radii 0–0.06: every cell stays non-empty for this seed
+        let weights: Vec<f64> = (0..40).map(|_| (0.06 * unit()).powi(2)).collect();
+        let cells = laguerre_cells(&seeds, &weights);
+        let total: f64 = cells.cells.iter().map(|c| c.volume).sum();
+        assert!((total - 1.0).abs() < 1e-9, "cell volumes sum to {total}");
+        let points: Vec<DVec3> = (0..4000)
+            .map(|_| DVec3::new(unit(), unit(), unit()))
+            .collect();
+        let got = assign_to_cells(&points, &vec![1e-3; points.len()], &cells).unwrap();
+        let as_seeds: Vec<super::super::Seed> = seeds
+            .iter()
+            .zip(&weights)
+            .map(|(&position, &weight)| super::super::Seed {
+                position,
+                weight,
+                diameter: 0.1,
+                mineral: 0,
+            })
+            .collect();
+        let want = super::super::assign_particles(&points, &as_seeds).unwrap();
+        assert_eq!(got, want);
+        // every shared face is the radical plane: its normal is the seed-to-seed direction
+        let mut shared = 0;
+        for a in 0..seeds.len() {
+            for b in a + 1..seeds.len() {
+                if let Some(n) = cells.shared_face_normal(a, b) {
+                    shared += 1;
+                    let want = (seeds[b] - seeds[a]).normalize();
+                    assert!((n - want).length() < 1e-9, "{a}-{b}: {n} vs {want}");
+                }
+            }
+        }
+        assert!(shared > 100, "{shared} shared faces");
+    }
+
     #[test]
     fn fractions_split_the_shuffled_grains_by_volume() {
         use rand::SeedableRng;
