@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use gbdem_specimen::grains::Tessellation;
 use gbdem_specimen::{EngineSettings, Specimen, Vessel, make_specimen};
 use serde_json::json;
 
@@ -97,6 +98,8 @@ pub fn summary(s: &Specimen, model: &Model) -> serde_json::Value {
         );
     }
     let affine = affine_moduli(s);
+    let c = &model.config;
+    let imported = c.gbm.grains.imported.as_ref();
     json!({
         "particles": s.world.particles.len(),
         "porosity": s.packing.porosity,
@@ -106,6 +109,13 @@ pub fn summary(s: &Specimen, model: &Model) -> serde_json::Value {
         "locked_in_stress_mpa": s.packing.locked_in_stress * 1e-6,
         "floaters": s.packing.floaters,
         "grains": stats.grain_count,
+        "tessellation": match c.gbm.grains.tessellation {
+            Tessellation::Laguerre => "laguerre",
+            Tessellation::Voronoi => "voronoi",
+            Tessellation::Imported => "file",
+        },
+        "tessellation_file": imported.map(|i| i.cells.source.clone()),
+        "tessellation_cells": imported.map(|i| i.cells.cells.len()),
         "mean_particles_per_grain": stats.mean_particles_per_grain,
         "mineral_fractions": fractions,
         "grains_per_mineral": per_mineral,

@@ -25,6 +25,7 @@ fn quick_specimen_lands_within_tolerance_and_is_thread_independent() {
     let b = make(&dir, "t2", &["--threads", "2"]);
     let c = make(&dir, "seed2", &["--seed", "2"]);
     let s = json(&a.join("summary.json"));
+    assert_eq!(s["tessellation"], "laguerre");
     let n = s["particles"].as_u64().unwrap();
     assert!((4000..=5000).contains(&n), "about 4,500 particles, got {n}");
     let porosity = s["porosity"].as_f64().unwrap();
@@ -92,6 +93,14 @@ fn a_neper_tessellation_file_cuts_the_grains() {
     // every 5 mm box that the cylinder (r = 10 mm) reaches holds particles: the 4 corner
     // columns of a 4 × 4 grid are cut by the circle but still hold centres
     assert_eq!(s["grains"].as_u64(), Some(128), "{s}");
+    assert_eq!(s["tessellation"], "file");
+    assert_eq!(s["tessellation_cells"].as_u64(), Some(128));
+    assert!(
+        s["tessellation_file"]
+            .as_str()
+            .unwrap()
+            .ends_with("grid.tess")
+    );
     let g = &s["grains_per_mineral"];
     assert_eq!(g["clay"].as_u64(), Some(43));
     assert_eq!(g["quartz"].as_u64(), Some(43));
