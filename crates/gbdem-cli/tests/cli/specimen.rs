@@ -117,6 +117,16 @@ fn a_neper_tessellation_file_cuts_the_grains() {
         assert!((got - f).abs() < 0.02, "{m}: {got} vs {f}");
     }
 
+    // `gbdem check` says which specimens the file covers (the 20 × 20 × 40 mm grid: the
+    // quick ones only)
+    let o = run(&["check", material.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("128 cells; covers: specimen no, quick specimen yes, Brazilian disc no, quick Brazilian disc yes"),
+        "{text}"
+    );
+
     // a tessellation that does not cover the specimen: exit 2 before any genesis, both
     // boxes named, no folder
     let material = tess_material(&dir, "");
