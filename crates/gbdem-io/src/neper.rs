@@ -1,4 +1,4 @@
-//! Reading Neper tessellation files (`.tess`, format 2.0 and 3.x) into the convex cells
+//! Reading Neper tessellation files (`.tess`, format 3.3–3.6) into the convex cells
 //! of [`gbdem_specimen::grains::imported`].
 //!
 //! Read from the file: the cell count, the optional `*id`, `*seed` and `*group` lists of
