@@ -160,6 +160,14 @@ pub fn parse_tess(
         .copied()
         .ok_or_else(|| p.err(cell.line, "expected the cell count after `**cell`"))?;
     let n_cells: usize = p.number(cl, count.trim(), "the cell count")?;
+    if n_cells == 0 || n_cells > text.lines().count() {
+        return Err(p.err(
+            cl,
+            format!(
+                "expected a cell count of at least 1 with one polyhedron line each, found {n_cells}"
+            ),
+        ));
+    }
     let mut sub: BTreeMap<&str, Vec<(usize, &str)>> = BTreeMap::new();
     let mut name: Option<&str> = None;
     for &(n, l) in &cell.lines[1..] {
@@ -185,6 +193,9 @@ pub fn parse_tess(
             }
             let k: usize = p.number(n, t[0], "a seed id")?;
             let x = p.point(n, &t[1..4])?;
+            if !x.is_finite() {
+                return Err(p.err(n, "expected finite seed coordinates"));
+            }
             if k == 0 || k > n_cells {
                 return Err(p.err(n, format!("expected a seed id in 1..={n_cells}, found {k}")));
             }
@@ -205,6 +216,9 @@ pub fn parse_tess(
             return Err(p.err(n, "expected `id x y z state` in `**vertex`"));
         }
         let x = p.point(n, &t[1..4])?;
+        if !x.is_finite() {
+            return Err(p.err(n, "expected finite vertex coordinates"));
+        }
         vertices.insert(p.number(n, t[0], "a vertex id")?, x * scale + offset);
     }
 
@@ -216,7 +230,7 @@ pub fn parse_tess(
         .copied()
         .ok_or_else(|| p.err(face.line, "expected the face count after `**face`"))?;
     let n_faces: usize = p.number(fl, fcount.trim(), "the face count")?;
-    if lines.len() < 1 + 4 * n_faces {
+    if (lines.len() - 1) / 4 < n_faces {
         return Err(p.err(
             fl,
             format!(
@@ -275,6 +289,7 @@ pub fn parse_tess(
     // **polyhedron: count, then `id face_count ±face_ids…`
     let poly = section("polyhedron")?;
     let mut cells = Vec::with_capacity(n_cells);
+    let mut seen = vec![false; n_cells];
     for &(n, l) in poly.lines.iter().skip(1) {
         let t: Vec<&str> = l.split_whitespace().collect();
         if t.len() < 2 {
@@ -287,6 +302,9 @@ pub fn parse_tess(
                 n,
                 format!("expected a polyhedron id in 1..={n_cells}, found {k}"),
             ));
+        }
+        if std::mem::replace(&mut seen[k - 1], true) {
+            return Err(p.err(n, format!("polyhedron {k} is listed twice")));
         }
         if t.len() < 2 + nf {
             return Err(p.err(n, format!("expected {nf} face ids for polyhedron {k}")));
@@ -447,6 +465,21 @@ pub(crate) mod tests {
                 "plane coefficient",
             ),
             (good.replace("   1 6 -1 2", "   1 6 -1 99"), 0, "face 99"),
+            (
+                good.replace(" **face\n   6\n", " **face\n   4611686018427387904\n"),
+                0,
+                "expected 4 lines",
+            ),
+            (
+                good.replace(" **cell\n   1\n", " **cell\n   0\n"),
+                7,
+                "cell count",
+            ),
+            (
+                box_grid_tess(2, 1, 1).replace("   2 6 ", "   1 6 "),
+                0,
+                "listed twice",
+            ),
             (
                 good.replace(" **polyhedron", " **polyhedra"),
                 0,

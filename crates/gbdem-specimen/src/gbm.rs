@@ -350,16 +350,18 @@ impl GbmModel {
 }
 
 /// Checks that can be made before a packing exists: imported cells must cover `vessel`'s box
-/// shrunk by one largest particle diameter `diameter_max` (m). [`crate::make_specimen`]
-/// runs it first; a caller can run it before creating any output.
+/// shrunk by one smallest particle diameter `diameter_min` (m). A ball of radius r touching
+/// a wall has its centre r inside it and is accepted up to r outside the cells, so cells that
+/// stop at most 2r short of the wall take every ball; 2 r_min is the bound for all of them.
+/// [`crate::make_specimen`] runs it first; a caller can run it before creating any output.
 pub fn check_before_genesis(
     model: &GbmModel,
     vessel: &Vessel,
-    diameter_max: f64,
+    diameter_min: f64,
 ) -> Result<(), SpecimenError> {
     if let Some(imported) = &model.grains.imported {
         let b = vessel.bounds();
-        imported.cells.check_covers(b.min, b.max, diameter_max)?;
+        imported.cells.check_covers(b.min, b.max, diameter_min)?;
     }
     Ok(())
 }

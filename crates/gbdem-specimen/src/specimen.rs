@@ -60,7 +60,7 @@ pub fn make_specimen(
     seed: u64,
 ) -> Result<Specimen, SpecimenError> {
     model.validate()?;
-    check_before_genesis(model, vessel, packing.diameter_max)?;
+    check_before_genesis(model, vessel, packing.diameter_min)?;
     let (mut world, packing_report) = make_packing(vessel, packing, seed)?;
     for w in &mut world.walls {
         w.material = platen;

@@ -14,7 +14,7 @@ pub fn run(args: &CheckArgs) -> Result<()> {
     println!("{}: ok", args.file.display());
     if let Some(imported) = &full.gbm.grains.imported {
         // which specimens the tessellation file can cut (checked again before each genesis)
-        let margin = full.packing.diameter_max;
+        let margin = full.packing.diameter_min;
         let vessels = [
             ("specimen", full.vessel),
             ("quick specimen", full.quick_vessel),

@@ -328,13 +328,15 @@ fn start(
     }
     if let Some(s) = &args.specimen {
         specimen::load(s)?;
-    } else {
-        if command != "brazilian" {
-            specimen::check(&model, false)?;
-        }
-        if matches!(command, "brazilian" | "characterize") {
-            specimen::check(&model, true)?;
-        }
+    }
+    // imported grain cells must cover what this command will generate (`--specimen` replaces
+    // the main specimen, or the disc of `brazilian`; `characterize` still makes its disc)
+    let given = args.specimen.is_some();
+    if !given && command != "brazilian" {
+        specimen::check(&model, false)?;
+    }
+    if command == "characterize" || (command == "brazilian" && !given) {
+        specimen::check(&model, true)?;
     }
     for &c in &confinements {
         if !(c >= 0.0) {

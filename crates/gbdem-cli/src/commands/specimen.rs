@@ -24,7 +24,7 @@ pub const SPECIMEN_KIND: &str = "specimen";
 pub fn check(model: &Model, disc: bool) -> Result<()> {
     let c = &model.config;
     let vessel = if disc { c.brazilian_disc } else { c.vessel };
-    gbdem_specimen::gbm::check_before_genesis(&c.gbm, &vessel, c.packing.diameter_max)
+    gbdem_specimen::gbm::check_before_genesis(&c.gbm, &vessel, c.packing.diameter_min)
         .map_err(specimen_error)
 }
 

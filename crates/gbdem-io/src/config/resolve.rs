@@ -362,6 +362,30 @@ impl MaterialFile {
                     .collect::<Result<Vec<u8>, Issue>>()?,
             ),
         };
+        if let Some(map) = &group_minerals {
+            // every cell needs a group the map names, checked now rather than after genesis
+            if let Some(c) = cells
+                .cells
+                .iter()
+                .find(|c| !c.group.is_some_and(|g| (1..=map.len() as u32).contains(&g)))
+            {
+                let found = c
+                    .group
+                    .map_or("no group (the file has no *group list)".into(), |g| {
+                        format!("group {g}")
+                    });
+                return Err(Issue::new(
+                    "grains.group_minerals",
+                    format!(
+                        "names {} minerals for groups 1..={}, but cell {} of {} has {found}",
+                        map.len(),
+                        map.len(),
+                        c.id,
+                        path.display()
+                    ),
+                ));
+            }
+        }
         Ok(ImportedGrains {
             cells,
             group_minerals,

@@ -1020,4 +1020,10 @@ fn tessellation_file_mistakes_name_the_key() {
         "grains.group_minerals",
         "found `mica`",
     );
+    // the grid's cells are in groups 1..=3: a map of two names fails before any genesis
+    check(
+        "tessellation = \"file\"\ntessellation_file = \"grid.tess\"\ngroup_minerals = [\"clay\", \"quartz\"]",
+        "grains.group_minerals",
+        "has group 3",
+    );
 }

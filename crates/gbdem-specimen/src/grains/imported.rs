@@ -136,6 +136,11 @@ impl ImportedCell {
                 face: f.id,
             });
         }
+        if !(volume.is_finite() && volume > 0.0) {
+            return Err(bad(format!(
+                "volume {volume} m³: the faces do not enclose a solid"
+            )));
+        }
         Ok(Self {
             id,
             seed,
@@ -234,10 +239,14 @@ impl ImportedCells {
 /// Uniform grid of cell candidates over the tessellation's box.
 struct CellGrid {
     lo: DVec3,
-    size: f64,
+    /// Bin edge per axis, m.
+    size: DVec3,
     dims: [usize; 3],
     bins: Vec<Vec<u32>>,
 }
+
+/// Largest number of bins along one axis of [`CellGrid`] (so at most 2^21 bins).
+const MAX_BINS_PER_AXIS: usize = 128;
 
 impl CellGrid {
     fn new(cells: &[ImportedCell]) -> Self {
@@ -245,15 +254,16 @@ impl CellGrid {
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(lo, hi), c| (lo.min(c.min), hi.max(c.max)),
         );
+        // cells have positive volume, so every extent is positive
         let extent = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE));
-        // about one cell per bin, at most 2^21 bins
+        // about one cell per bin, at most MAX_BINS_PER_AXIS along each axis
         let per_cell = (extent.x * extent.y * extent.z / cells.len() as f64).cbrt();
-        let floor = (extent.x * extent.y * extent.z / (1u64 << 21) as f64).cbrt();
-        let size = per_cell.max(floor).max(f64::MIN_POSITIVE);
+        let size = DVec3::splat(per_cell).max(extent / MAX_BINS_PER_AXIS as f64);
+        let bins = |e: f64, s: f64| ((e / s).ceil() as usize).clamp(1, MAX_BINS_PER_AXIS);
         let dims = [
-            ((extent.x / size).ceil() as usize).max(1),
-            ((extent.y / size).ceil() as usize).max(1),
-            ((extent.z / size).ceil() as usize).max(1),
+            bins(extent.x, size.x),
+            bins(extent.y, size.y),
+            bins(extent.z, size.z),
         ];
         let mut grid = Self {
             lo,
@@ -415,6 +425,11 @@ mod tests {
 
     /// The axis-aligned box [lo, hi] as a cell with face ids from `ids`.
     pub(crate) fn box_cell(id: u32, lo: DVec3, hi: DVec3, ids: [u32; 6]) -> ImportedCell {
+        ImportedCell::from_faces(id, (lo + hi) / 2.0, None, &box_faces(lo, hi, ids)).unwrap()
+    }
+
+    /// The six faces of the axis-aligned box [lo, hi].
+    fn box_faces(lo: DVec3, hi: DVec3, ids: [u32; 6]) -> Vec<FacePolygon> {
         let corner = |x: bool, y: bool, z: bool| {
             DVec3::new(
                 if x { hi.x } else { lo.x },
@@ -496,7 +511,15 @@ mod tests {
                 ],
             ),
         ];
-        ImportedCell::from_faces(id, (lo + hi) / 2.0, None, &faces).unwrap()
+        faces.to_vec()
+    }
+
+    #[test]
+    fn a_flat_cell_is_rejected() {
+        let faces = box_faces(DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), [1, 2, 3, 4, 5, 6]);
+        let e = ImportedCell::from_faces(7, DVec3::ZERO, None, &faces).unwrap_err();
+        assert!(e.to_string().contains("cell 7"), "{e}");
+        assert!(e.to_string().contains("do not enclose a solid"), "{e}");
     }
 
     fn two_boxes() -> ImportedCells {
