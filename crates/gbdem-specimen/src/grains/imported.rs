@@ -197,13 +197,44 @@ pub struct ImportedCells {
     pub cells: Vec<ImportedCell>,
 }
 
+/// The box spanned by `boxes` (lower, upper corner pairs), m.
+fn span(boxes: impl Iterator<Item = (DVec3, DVec3)>) -> (DVec3, DVec3) {
+    boxes.fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+    )
+}
+
 impl ImportedCells {
     /// Bounding box of all cells, m.
     pub fn bounds(&self) -> (DVec3, DVec3) {
-        self.cells.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), c| (lo.min(c.min), hi.max(c.max)),
-        )
+        span(self.cells.iter().map(|c| (c.min, c.max)))
+    }
+
+    /// Every face listed by exactly two cells: (a, b, outward normal of a, i.e. from a to
+    /// b) with cell indices a < b, sorted by (a, b); a pair sharing several faces keeps the
+    /// lowest face id's.
+    pub fn shared_faces(&self) -> Vec<(u32, u32, DVec3)> {
+        let mut by_face: std::collections::BTreeMap<u32, Vec<(u32, DVec3)>> = Default::default();
+        for (i, c) in self.cells.iter().enumerate() {
+            for p in &c.planes {
+                by_face
+                    .entry(p.face)
+                    .or_default()
+                    .push((i as u32, p.normal));
+            }
+        }
+        let mut out: Vec<(u32, u32, DVec3)> = by_face
+            .values()
+            .filter(|v| v.len() == 2 && v[0].0 != v[1].0)
+            .map(|v| {
+                let ((a, na), (b, _)) = (v[0], v[1]);
+                if a < b { (a, b, na) } else { (b, a, -na) }
+            })
+            .collect();
+        out.sort_by_key(|x| (x.0, x.1));
+        out.dedup_by(|x, y| (x.0, x.1) == (y.0, y.1));
+        out
     }
 
     /// Checks, before any particle exists, that the cells' box holds the box [min, max]
@@ -225,14 +256,14 @@ impl ImportedCells {
         })
     }
 
-    /// The outward normal of the face that cells `a` and `b` (indices) share, from a to
-    /// b, or `None` if they share none.
+    /// The normal of the face that cells `a` and `b` (indices) share, from a to b, or
+    /// `None` if they share none (one lookup in [`ImportedCells::shared_faces`]).
     pub fn shared_face_normal(&self, a: usize, b: usize) -> Option<DVec3> {
-        let (ca, cb) = (self.cells.get(a)?, self.cells.get(b)?);
-        ca.planes
-            .iter()
-            .find(|p| cb.planes.iter().any(|q| q.face == p.face))
-            .map(|p| p.normal)
+        let (lo, hi, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+        let key = (lo as u32, hi as u32);
+        let faces = self.shared_faces();
+        let k = faces.binary_search_by_key(&key, |&(x, y, _)| (x, y)).ok()?;
+        Some(faces[k].2 * sign)
     }
 }
 
@@ -249,11 +280,9 @@ struct CellGrid {
 const MAX_BINS_PER_AXIS: usize = 128;
 
 impl CellGrid {
-    fn new(cells: &[ImportedCell]) -> Self {
-        let (lo, hi) = cells.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), c| (lo.min(c.min), hi.max(c.max)),
-        );
+    fn new(tessellation: &ImportedCells) -> Self {
+        let cells = &tessellation.cells;
+        let (lo, hi) = tessellation.bounds();
         // cells have positive volume, so every extent is positive
         let extent = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE));
         // about one cell per bin, at most MAX_BINS_PER_AXIS along each axis
@@ -350,7 +379,7 @@ pub fn assign_to_cells(
     if tessellation.cells.is_empty() {
         return Err(GrainError::NoSeeds);
     }
-    let grid = CellGrid::new(&tessellation.cells);
+    let grid = CellGrid::new(tessellation);
     let mut out = Vec::with_capacity(centres.len());
     let mut outside = 0usize;
     let mut first = None;
@@ -366,10 +395,7 @@ pub fn assign_to_cells(
     }
     if let Some(first) = first {
         let (lo, hi) = tessellation.bounds();
-        let (plo, phi) = centres.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(a, b), &x| (a.min(x), b.max(x)),
-        );
+        let (plo, phi) = span(centres.iter().map(|&x| (x, x)));
         return Err(GrainError::OutsideTessellation {
             file: tessellation.source.clone(),
             count: outside,

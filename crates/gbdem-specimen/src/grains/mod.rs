@@ -861,30 +861,20 @@ pub fn build_grains_from_cells(
     Ok(structure)
 }
 
-/// The shared faces of the kept cells (`kept[g]` = raw cell index of grain g): for every
-/// face id listed by exactly two kept cells, (a, b, normal from a to b) with a < b, sorted.
+/// The shared faces of the kept cells (`kept[g]` = raw cell index of grain g, increasing) in
+/// grain ids: [`imported::ImportedCells::shared_faces`] with both cells kept, renumbered
+/// (the order is kept because the renumbering is monotone).
 fn facet_normals(cells: &imported::ImportedCells, kept: &[usize]) -> Vec<(u32, u32, DVec3)> {
-    let mut by_face: std::collections::BTreeMap<u32, Vec<(u32, DVec3)>> = Default::default();
+    let mut grain = vec![u32::MAX; cells.cells.len()];
     for (g, &i) in kept.iter().enumerate() {
-        for p in &cells.cells[i].planes {
-            by_face
-                .entry(p.face)
-                .or_default()
-                .push((g as u32, p.normal));
-        }
+        grain[i] = g as u32;
     }
-    let mut out: Vec<(u32, u32, DVec3)> = by_face
-        .values()
-        .filter(|v| v.len() == 2)
-        .map(|v| {
-            let ((a, na), (b, _)) = (v[0], v[1]);
-            if a < b { (a, b, na) } else { (b, a, -na) }
-        })
-        .filter(|(a, b, _)| a != b)
-        .collect();
-    out.sort_by_key(|x| (x.0, x.1));
-    out.dedup_by(|x, y| (x.0, x.1) == (y.0, y.1));
-    out
+    cells
+        .shared_faces()
+        .into_iter()
+        .map(|(a, b, n)| (grain[a as usize], grain[b as usize], n))
+        .filter(|&(a, b, _)| a != u32::MAX && b != u32::MAX)
+        .collect()
 }
 
 /// Sphere volume 4/3 π r³, m³.
