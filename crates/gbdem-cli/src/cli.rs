@@ -60,6 +60,10 @@ pub struct SweepArgs {
     /// Output folder (default runs/sweep-NAME); run again with the same folder to continue.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
+    /// are identical for any value; more threads per case finish each case sooner.
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
@@ -129,6 +133,10 @@ pub struct ReproduceArgs {
     /// figures under `figures/partial/`, and it names the missing runs.
     #[arg(long)]
     pub report_only: bool,
+    /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
+    /// are identical for any value; more threads per case finish each case sooner.
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,

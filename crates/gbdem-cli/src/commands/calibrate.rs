@@ -99,7 +99,7 @@ impl Evaluator for CliEvaluator<'_> {
             r.needs,
             &format!("evaluation {}", r.index),
         );
-        match run_jobs(&jobs, true) {
+        match run_jobs(&jobs, 1, true) {
             Ok(results) => Ok(measure(&lab_runs(&jobs, results))),
             Err(e) => {
                 let msg = format!("{e:#}");

@@ -28,7 +28,7 @@ use crate::cli::{ReproduceArgs, ReproducePart, ScaleArg};
 use crate::commands::common::version;
 use crate::commands::sweep::{
     Job, JobResult, finish_sweep, model_args, prepare_study_dir, run_jobs, study_error, sweep_jobs,
-    validate_jobs,
+    validate_jobs, worker_count,
 };
 use crate::exit::input;
 
@@ -290,11 +290,14 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 "reproduce ({} scale): {} lab runs on {} worker(s) → {}",
                 scale.name(),
                 jobs.len(),
-                rayon::current_num_threads().min(jobs.len().max(1)),
+                worker_count(args.threads_per_case, jobs.len()),
                 out.display()
             );
         }
-        run_jobs(&jobs, args.quiet)?.into_iter().map(Some).collect()
+        run_jobs(&jobs, args.threads_per_case, args.quiet)?
+            .into_iter()
+            .map(Some)
+            .collect()
     };
     let missing: Vec<&str> = jobs
         .iter()
@@ -319,6 +322,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 .and_then(serde_json::Value::as_f64)
         })
         .sum();
+    let mut threads_per_run: Vec<u64> = results
+        .iter()
+        .flatten()
+        .filter_map(|r| r.summary.get("threads").and_then(serde_json::Value::as_u64))
+        .collect();
+    threads_per_run.sort_unstable();
+    threads_per_run.dedup();
 
     let figs = out.join(fig_rel);
     std::fs::create_dir_all(&figs)?;
@@ -390,7 +400,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         missing: missing.iter().map(|m| m.to_string()).collect(),
         wall_seconds: started.elapsed().as_secs_f64(),
         compute_seconds,
-        workers: rayon::current_num_threads().min(jobs.len().max(1)),
+        workers: worker_count(args.threads_per_case, jobs.len()),
+        threads_per_run,
         version: version().into(),
         table1,
         clay: clay_study,

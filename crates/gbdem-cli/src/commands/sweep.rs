@@ -223,13 +223,19 @@ pub fn digest(s: &Value) -> String {
     parts.join(", ")
 }
 
-/// Run the jobs on `rayon::current_num_threads()` workers (one case each at a time, each in
-/// a one-thread pool); results in job order. Progress unless `quiet`: one line per finished
+/// How many cases run at once when each takes `per_case` threads of the current pool: the
+/// pool's threads divided by `per_case` (at least 1, at most the number of jobs).
+pub fn worker_count(per_case: usize, jobs: usize) -> usize {
+    (rayon::current_num_threads() / per_case.max(1)).clamp(1, jobs.max(1))
+}
+
+/// Run the jobs on [`worker_count`] workers, one case each at a time, each case in a pool of
+/// `per_case` threads (results are identical for any value); results in job order. Progress unless `quiet`: one line per finished
 /// job on stderr, and on a terminal a bar per running case (step, strain, stress, cracks,
 /// ETA) under a count of finished cases. The first error stops the dispatch of new jobs and is returned once the
 /// running ones have stopped.
-pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
-    let workers = rayon::current_num_threads().clamp(1, jobs.len().max(1));
+pub fn run_jobs(jobs: &[Job], per_case: usize, quiet: bool) -> Result<Vec<JobResult>> {
+    let workers = worker_count(per_case, jobs.len());
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
@@ -259,7 +265,10 @@ pub fn run_jobs(jobs: &[Job], quiet: bool) -> Result<Vec<JobResult>> {
     std::thread::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|| {
-                let pool = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+                let pool = match rayon::ThreadPoolBuilder::new()
+                    .num_threads(per_case.max(1))
+                    .build()
+                {
                     Ok(p) => p,
                     Err(e) => {
                         stop.store(true, Ordering::SeqCst);
@@ -466,11 +475,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             spec.seeds.len(),
             jobs.len(),
             spec.test.name(),
-            rayon::current_num_threads().min(jobs.len()),
+            worker_count(args.threads_per_case, jobs.len()),
             out.display()
         );
     }
-    let results = run_jobs(&jobs, args.quiet)?;
+    let results = run_jobs(&jobs, args.threads_per_case, args.quiet)?;
     let results: Vec<Option<JobResult>> = results.into_iter().map(Some).collect();
     let outcome = finish_sweep(&spec, Some(&out), &results)?;
     if !args.quiet {

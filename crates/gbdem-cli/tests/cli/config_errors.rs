@@ -121,6 +121,10 @@ fn bad_flags_are_rejected_without_creating_the_output_folder() {
         ],
         &["minerals.clay.nonsense"],
     );
+    expect_rejected(
+        &["reproduce", "--threads-per-case", "0", "--out", o],
+        &["--threads-per-case"],
+    );
     assert!(
         !out.exists(),
         "a rejected run must not leave an output folder"

@@ -3,8 +3,9 @@
 //!
 //! * `interrupted_sweep_skips_finished_cases`: a 4-case sweep on a 12 × 24 mm cylinder is
 //!   interrupted (SIGINT, as Ctrl-C) once its first case has finished; the re-run completes,
-//!   reads the finished cases back without running them, and the resumed case ends as an
-//!   uninterrupted run of it does.
+//!   reads the finished cases back without running them, and the resumed case (resumed with
+//!   `--threads-per-case 2`, begun on one thread) ends as an uninterrupted one-thread run of it
+//!   does.
 //! * `synthetic_calibration_recovers_known_parameters` (`#[ignore]`d, a few minutes): targets
 //!   made by a run at known parameters (stiffness factor 1.6, strength factor 0.7 on the
 //!   mudstone preset, 12 × 24 mm cylinder); `gbdem calibrate` from (1, 1) must find both
@@ -247,16 +248,19 @@ fn interrupted_sweep_skips_finished_cases() {
         .find(|d| !d.join("lab_summary.json").exists() && d.join("checkpoint.gbdem").exists())
         .cloned();
 
+    // the re-run gives each case both threads (one case at a time)
     let rerun = gbdem()
-        .args(["--threads", "1", "sweep"])
+        .args(["--threads", "2", "sweep"])
         .arg(&spec)
         .arg("--out")
         .arg(&out)
+        .args(["--threads-per-case", "2"])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&rerun.stderr);
     eprintln!("re-run:\n{stderr}");
     assert!(rerun.status.success(), "{stderr}");
+    assert!(stderr.contains("on 1 worker(s)"), "{stderr}");
     for (d, stamp) in finished.iter().zip(&stamps) {
         let id = d
             .strip_prefix(out.join("cases"))
@@ -278,7 +282,8 @@ fn interrupted_sweep_skips_finished_cases() {
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
 
-    // a case interrupted mid-run and resumed ends as an uninterrupted run of it does
+    // a case interrupted mid-run and resumed (on two threads) ends as an uninterrupted
+    // one-thread run of it does
     if let Some(d) = interrupted {
         let seed = if d.ends_with("seed1") { "1" } else { "2" };
         let h = if d.to_string_lossy().contains("=0.3/") {

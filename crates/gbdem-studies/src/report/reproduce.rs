@@ -97,6 +97,8 @@ pub struct ReproduceData {
     pub compute_seconds: f64,
     /// Parallel workers.
     pub workers: usize,
+    /// The distinct thread counts the finished runs ran with (ascending).
+    pub threads_per_run: Vec<u64>,
     /// gbdem version.
     pub version: String,
     /// Table 1.
@@ -169,9 +171,10 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
     }
     let runs = if d.missing.is_empty() {
         format!(
-            "{} lab runs, {:.1} min of compute (the sum of the runs' wall times, one thread each); this invocation {:.1} min with {} parallel worker(s)",
+            "{} lab runs, {:.1} min of compute (the sum of the runs' wall times, {} thread(s) per run); this invocation {:.1} min with {} parallel worker(s)",
             d.runs,
             d.compute_seconds / 60.0,
+            threads_text(&d.threads_per_run),
             d.wall_seconds / 60.0,
             d.workers
         )
@@ -489,6 +492,18 @@ fn percents(fractions: &[f64]) -> String {
 
 /// The missing runs grouped by study (the first part of their labels): `table1 (2): seed2/ucs,
 /// seed3/ucs; clay (15): …`.
+/// "1", "1 or 2", "?" (none recorded).
+fn threads_text(t: &[u64]) -> String {
+    match t {
+        [] => "?".into(),
+        many => many
+            .iter()
+            .map(u64::to_string)
+            .collect::<Vec<_>>()
+            .join(" or "),
+    }
+}
+
 fn missing_summary(labels: &[String]) -> String {
     let mut groups: Vec<(&str, Vec<&str>)> = Vec::new();
     for l in labels {
@@ -823,6 +838,7 @@ mod tests {
             wall_seconds: 600.0,
             compute_seconds: 1200.0,
             workers: 2,
+            threads_per_run: vec![1],
             version: "0.1.0".into(),
             table1: Some(Table1Study {
                 measured: Measured {
