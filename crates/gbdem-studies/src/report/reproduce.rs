@@ -360,7 +360,9 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
                 format!("{lab}"),
                 pct(diff_pct(g, ps)),
                 pct(diff_pct(g, lab)),
-                (if limited {
+                (if !g.is_finite() {
+                    "–"
+                } else if limited {
                     "not judged"
                 } else if agrees(g, lab) {
                     "yes"
@@ -838,7 +840,7 @@ mod tests {
             wall_seconds: 600.0,
             compute_seconds: 1200.0,
             workers: 2,
-            threads_per_run: vec![1],
+            threads_per_run: vec![1, 2],
             version: "0.1.0".into(),
             table1: Some(Table1Study {
                 measured: Measured {
@@ -939,7 +941,7 @@ mod tests {
         let full = super::super::to_markdown(&reproduce_document(&d));
         assert!(!full.contains("Partial report"), "{full}");
         assert!(
-            full.contains("48 lab runs, 20.0 min of compute (the sum of the runs' wall times, one thread each); this invocation 10.0 min with 2 parallel worker(s)"),
+            full.contains("48 lab runs, 20.0 min of compute (the sum of the runs' wall times, 1 or 2 thread(s) per run); this invocation 10.0 min with 2 parallel worker(s)"),
             "{full}"
         );
         d.missing = vec![
