@@ -6,7 +6,8 @@
 //!
 //! - [`config`]: material files (TOML, units in the key names): schema, presets, `--set`
 //!   overrides, validation and conversion into the SI types of the library crates.
-//! - [`neper`]: Neper tessellation files (`.tess`) as imported grain cells.
+//! - [`neper`]: Neper tessellation files (`.tess` polyhedra, `.tesr` voxel grain maps) as
+//!   imported grain cells.
 //! - [`atomic`]: crash-safe file writes (temporary file, sync, rename), used by every writer here.
 //! - [`checkpoint`]: versioned, checksummed binary container for any serde payload.
 //! - [`vtk`]: ParaView files: `.vtu` point clouds, `.vtp` discs, `.pvd` time collections.

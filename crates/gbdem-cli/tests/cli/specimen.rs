@@ -152,3 +152,101 @@ fn a_neper_tessellation_file_cuts_the_grains() {
     assert!(stderr(&o).contains("grid.tess"), "{}", stderr(&o));
     assert!(!dir.join("outside").exists());
 }
+
+/// The 4 × 4 × 8 box grid of `tess_material` as a Neper raster (`.tesr` 2.2, binary16):
+/// 8 × 8 × 16 voxels of 0.5 file units, each box 2 × 2 × 2 voxels, box k (x fastest) in
+/// group 1 + (k − 1) mod 3, ids 101, 102, ….
+fn box_grid_tesr() -> Vec<u8> {
+    let mut t = String::from(
+        "***tesr\n **format\n   2.2\n **general\n   3\n   8 8 16\n   0.5 0.5 0.5\n **cell\n   128\n  *id\n",
+    );
+    t += &(101..=228)
+        .map(|i: u32| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    t += "\n  *group\n";
+    t += &(0..128)
+        .map(|k: u32| (1 + k % 3).to_string())
+        .collect::<Vec<_>>()
+        .join(" ");
+    t += "\n **data\n   binary16\n";
+    let mut bytes = t.into_bytes();
+    for k in 0..16 {
+        for j in 0..8 {
+            for i in 0..8 {
+                let cell = 1 + i / 2 + 4 * (j / 2 + 4 * (k / 2));
+                bytes.extend_from_slice(&(cell as i16).to_le_bytes());
+            }
+        }
+    }
+    bytes.extend_from_slice(b"\n***end\n");
+    bytes
+}
+
+#[test]
+fn a_neper_raster_cuts_the_grains_as_the_same_polyhedra_do() {
+    let dir = temp_dir("neper-raster");
+    let groups = "group_minerals = [\"clay\", \"quartz\", \"feldspar\"]\n";
+    let material = tess_material(&dir, groups);
+    let boxes = make(&dir, "boxes", &["--config", material.to_str().unwrap()]);
+    std::fs::write(dir.join("grid.tesr"), box_grid_tesr()).unwrap();
+    let text = std::fs::read_to_string(&material)
+        .unwrap()
+        .replace("\"grid.tess\"", "\"grid.tesr\"");
+    let raster_material = dir.join("raster.toml");
+    std::fs::write(&raster_material, text).unwrap();
+    let voxels = make(
+        &dir,
+        "voxels",
+        &["--config", raster_material.to_str().unwrap()],
+    );
+    let a = json(&boxes.join("summary.json"));
+    let b = json(&voxels.join("summary.json"));
+    assert_eq!(b["tessellation_cells"].as_u64(), Some(128));
+    assert!(
+        b["tessellation_file"]
+            .as_str()
+            .unwrap()
+            .ends_with("grid.tesr")
+    );
+    // the same planes cut the same packing (same seed): the same grains, minerals and
+    // bonds, and the same boundary normals (±x, ±y, ±z) on the joints
+    for key in [
+        "grains",
+        "grains_per_mineral",
+        "mineral_fractions",
+        "mineral_grains",
+        "parallel_bonds",
+        "smooth_joints",
+        "intra_grain_bonds",
+        "particles",
+    ] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    let (sa, sb) = (
+        std::fs::read(boxes.join("specimen.gbdem")).unwrap(),
+        std::fs::read(voxels.join("specimen.gbdem")).unwrap(),
+    );
+    assert!(sa == sb, "the two specimens differ");
+
+    // a raster with a cut data block: exit 2, the file and line named, no folder
+    let mut cut = box_grid_tesr();
+    cut.truncate(cut.len() - 100);
+    std::fs::write(dir.join("grid.tesr"), cut).unwrap();
+    let o = run(&[
+        "specimen",
+        "--quick",
+        "--quiet",
+        "--config",
+        raster_material.to_str().unwrap(),
+        "--out",
+        dir.join("cut").to_str().unwrap(),
+    ]);
+    assert_rejected(&o, "grains.tessellation_file");
+    assert!(
+        stderr(&o).contains("expected 1024 voxel values of 2 byte(s)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.join("cut").exists());
+}

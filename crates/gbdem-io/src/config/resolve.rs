@@ -311,7 +311,7 @@ impl MaterialFile {
         let path = resolve_tessellation_path(&self.origin, g)?.ok_or_else(|| {
             Issue::new(
                 key,
-                "missing: a Neper .tess file is required with grains.tessellation = \"file\"",
+                "missing: a Neper .tess or .tesr file is required with grains.tessellation = \"file\"",
             )
         })?;
         let scale = g.tessellation_scale_mm.unwrap_or(1.0);
@@ -328,13 +328,20 @@ impl MaterialFile {
                 format!("expected three finite lengths in mm, got {offset:?}"),
             ));
         }
-        let text = std::fs::read_to_string(&path)
+        let bytes = std::fs::read(&path)
             .map_err(|e| Issue::new(key, format!("cannot read {}: {e}", path.display())))?;
-        let cells = crate::neper::parse_tess(
-            &text,
+        // a raster's `**data *file NAME` is relative to the raster's folder
+        let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let sibling = |name: &str| -> Result<Vec<u8>, String> {
+            let p = folder.join(name);
+            std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))
+        };
+        let cells = crate::neper::parse_tessellation(
+            &bytes,
             &path.display().to_string(),
             scale * MM,
             glam::DVec3::from_array(offset) * MM,
+            &sibling,
         )
         .map_err(|e| Issue::new(key, e.to_string()))?;
         let group_minerals = match &g.group_minerals {

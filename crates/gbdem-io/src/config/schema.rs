@@ -314,8 +314,8 @@ pub enum TessellationKind {
     Laguerre,
     /// `"voronoi"`: plain Voronoi.
     Voronoi,
-    /// `"file"`: the cells of a Neper tessellation file (`grains.tessellation_file`); no
-    /// seeds are drawn and `grains.sizing` is not used.
+    /// `"file"`: the cells of a Neper tessellation file, polyhedra or voxels
+    /// (`grains.tessellation_file`); no seeds are drawn and `grains.sizing` is not used.
     File,
 }
 
@@ -343,9 +343,10 @@ pub struct GrainsSection {
     pub tessellation: TessellationKind,
     /// `"smooth-joint"` (default) or `"parallel-bond"` (ambiguity 1).
     pub boundary: BoundaryKind,
-    /// Neper tessellation file (`.tess`, e.g. from `neper -T`), required with
-    /// `tessellation = "file"`: every particle takes the cell that holds its centre.
-    /// A relative path is taken from the material file's folder.
+    /// Neper tessellation file, required with `tessellation = "file"`: polyhedral cells
+    /// (`.tess`, e.g. from `neper -T`) or a voxel grain map (`.tesr`, e.g. segmented from an
+    /// image); every particle takes the cell that holds its centre. A relative path is taken
+    /// from the material file's folder.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tessellation_file: Option<String>,
     /// Length of one unit of the tessellation file, mm (default 1: the file is in mm).

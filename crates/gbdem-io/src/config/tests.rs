@@ -940,7 +940,7 @@ fn genesis_contact_modulus_defaults_to_the_mineral_mean_and_can_be_fixed() {
 fn with_tess(dir: &Path, lines: &str) -> Result<ResolvedConfig, ConfigError> {
     std::fs::write(
         dir.join("grid.tess"),
-        crate::neper::tests::box_grid_tess(4, 4, 8),
+        crate::neper::tess::tests::box_grid_tess(4, 4, 8),
     )
     .unwrap();
     let mut t = table();

@@ -1,5 +1,7 @@
 //! Grains from an external tessellation: convex cells (for example a Neper `.tess`
-//! file, which `gbdem-io` reads) instead of seeds drawn here.
+//! file, which `gbdem-io` reads) instead of seeds drawn here, or voxel cells (a raster
+//! tessellation, [`super::raster`]), which share everything below but the assignment and
+//! the boundary normals.
 //!
 //! Each particle takes the cell that holds its centre. A cell is the intersection of
 //! the half-spaces behind its faces, each face's plane oriented outward (away from the
@@ -23,6 +25,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::GrainError;
+use super::raster::VoxelMap;
 
 /// One face plane of an imported cell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -195,6 +198,9 @@ pub struct ImportedCells {
     pub source: String,
     /// The cells, in file order.
     pub cells: Vec<ImportedCell>,
+    /// The voxel map of a raster tessellation (its cells have no planes), `None` for
+    /// polyhedral cells.
+    pub voxels: Option<VoxelMap>,
 }
 
 /// The box spanned by `boxes` (lower, upper corner pairs), m.
@@ -213,8 +219,12 @@ impl ImportedCells {
 
     /// Every face listed by exactly two cells: (a, b, outward normal of a, i.e. from a to
     /// b) with cell indices a < b, sorted by (a, b); a pair sharing several faces keeps the
-    /// lowest face id's.
+    /// lowest face id's. For voxel cells: every pair touching across voxel faces, with the
+    /// normal of their net face area ([`super::raster`]).
     pub fn shared_faces(&self) -> Vec<(u32, u32, DVec3)> {
+        if let Some(map) = &self.voxels {
+            return map.shared_faces();
+        }
         let mut by_face: std::collections::BTreeMap<u32, Vec<(u32, DVec3)>> = Default::default();
         for (i, c) in self.cells.iter().enumerate() {
             for p in &c.planes {
@@ -379,26 +389,16 @@ pub fn assign_to_cells(
     if tessellation.cells.is_empty() {
         return Err(GrainError::NoSeeds);
     }
-    let grid = CellGrid::new(tessellation);
-    let mut out = Vec::with_capacity(centres.len());
-    let mut outside = 0usize;
-    let mut first = None;
-    for (i, (&x, &r)) in centres.iter().zip(radii).enumerate() {
-        match grid.best(&tessellation.cells, x) {
-            Some((c, v)) if v <= r => out.push(c),
-            _ => {
-                outside += 1;
-                first.get_or_insert(i);
-                out.push(0);
-            }
-        }
-    }
-    if let Some(first) = first {
+    let assigned = match &tessellation.voxels {
+        Some(map) => map.assign(centres, radii),
+        None => assign_to_polyhedra(centres, radii, tessellation),
+    };
+    assigned.map_err(|(count, first)| {
         let (lo, hi) = tessellation.bounds();
         let (plo, phi) = span(centres.iter().map(|&x| (x, x)));
-        return Err(GrainError::OutsideTessellation {
+        GrainError::OutsideTessellation {
             file: tessellation.source.clone(),
-            count: outside,
+            count,
             total: centres.len(),
             first,
             boxes: Box::new(BoxPair {
@@ -406,9 +406,48 @@ pub fn assign_to_cells(
                 cells: [lo, hi],
                 other: [plo, phi],
             }),
-        });
+        }
+    })
+}
+
+/// [`assign_to_cells`] for polyhedral cells: `Err((count outside, first outside))`.
+fn assign_to_polyhedra(
+    centres: &[DVec3],
+    radii: &[f64],
+    tessellation: &ImportedCells,
+) -> Result<Vec<u32>, (usize, usize)> {
+    let grid = CellGrid::new(tessellation);
+    assign_each(centres, radii, |x, r| {
+        grid.best(&tessellation.cells, x)
+            .filter(|&(_, v)| v <= r)
+            .map(|(c, _)| c)
+    })
+}
+
+/// The cell `cell_of(centre, radius)` gives to every particle, or, if it gives none to some,
+/// `Err((how many, the first one))`.
+pub(crate) fn assign_each(
+    centres: &[DVec3],
+    radii: &[f64],
+    cell_of: impl Fn(DVec3, f64) -> Option<u32>,
+) -> Result<Vec<u32>, (usize, usize)> {
+    let mut out = Vec::with_capacity(centres.len());
+    let mut outside = 0usize;
+    let mut first = None;
+    for (i, (&x, &r)) in centres.iter().zip(radii).enumerate() {
+        match cell_of(x, r) {
+            Some(c) => out.push(c),
+            None => {
+                outside += 1;
+                first.get_or_insert(i);
+                out.push(0);
+            }
+        }
     }
-    Ok(out)
+    match first {
+        Some(f) => Err((outside, f)),
+        None => Ok(out),
+    }
 }
 
 /// Initial minerals of imported grains from the volume fractions: grains in an order
@@ -561,6 +600,7 @@ mod tests {
                     [2, 7, 8, 9, 10, 11],
                 ),
             ],
+            voxels: None,
         }
     }
 
@@ -664,6 +704,7 @@ mod tests {
         ImportedCells {
             source: "grid.tess".into(),
             cells,
+            voxels: None,
         }
     }
 
@@ -847,6 +888,7 @@ mod tests {
         ImportedCells {
             source: "voronoi".into(),
             cells,
+            voxels: None,
         }
     }
 

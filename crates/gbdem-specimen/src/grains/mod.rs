@@ -28,6 +28,7 @@
 
 mod assign;
 pub mod imported;
+pub mod raster;
 mod relabel;
 mod seeds;
 mod stats;

@@ -1,5 +1,5 @@
-//! Reading Neper tessellation files (`.tess`, format 3.3–3.6) into the convex cells
-//! of [`gbdem_specimen::grains::imported`].
+//! Reading Neper polyhedral tessellation files (`.tess`, format 3.3–3.6) into the convex
+//! cells of [`gbdem_specimen::grains::imported`].
 //!
 //! Read from the file: the cell count, the optional `*id`, `*seed` and `*group` lists of
 //! `**cell`, the `**vertex` coordinates, each `**face`'s vertex list and plane equation
@@ -15,17 +15,7 @@ use std::collections::BTreeMap;
 use gbdem_specimen::grains::imported::{FacePolygon, ImportedCell, ImportedCells};
 use glam::DVec3;
 
-/// A `.tess` file that cannot be read as a 3-D tessellation.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{file}: line {line}: {message}")]
-pub struct TessError {
-    /// The file as named.
-    pub file: String,
-    /// 1-based line number (0: the file as a whole).
-    pub line: usize,
-    /// What was expected.
-    pub message: String,
-}
+use super::TessError;
 
 /// The lines of one `**section`, with their 1-based line numbers.
 struct Section<'a> {
@@ -343,6 +333,7 @@ pub fn parse_tess(
     Ok(ImportedCells {
         source: file.to_string(),
         cells: cells.into_iter().map(|(_, c)| c).collect(),
+        voxels: None,
     })
 }
 
