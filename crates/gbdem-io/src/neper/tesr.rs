@@ -161,11 +161,21 @@ fn data_format(c: &Cursor, line: usize, w: &str) -> Result<DataFormat, TessError
     })
 }
 
-/// `n` voxel values from `c` (at its position) in `format`.
-fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<i64>, TessError> {
+/// `n` voxel values from `c` (at its position) in `format`; negative values are an error.
+fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<u32>, TessError> {
+    let negative = |c: &Cursor, line: usize, v: i64| {
+        c.err(
+            line,
+            format!("expected voxel values ≥ 0 (0 is void), found {v}"),
+        )
+    };
     match format {
         DataFormat::Ascii => (0..n)
-            .map(|_| c.number::<i64>("a voxel value (a whole number)"))
+            .map(|_| {
+                let line = c.peek()?.map_or(c.line, |(l, _)| l);
+                let v = c.number::<i64>("a voxel value (a whole number)")?;
+                u32::try_from(v).map_err(|_| negative(c, line, v))
+            })
             .collect(),
         DataFormat::Binary(size, signed, big) => {
             c.skip_space();
@@ -198,16 +208,18 @@ fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<i64>,
                     ),
                 ));
             }
-            Ok(raw
-                .chunks_exact(size)
-                .map(|b| match (size, signed, big) {
-                    (1, _, _) => b[0] as i64,
-                    (2, _, false) => i16::from_le_bytes([b[0], b[1]]) as i64,
-                    (2, _, true) => i16::from_be_bytes([b[0], b[1]]) as i64,
-                    (_, _, false) => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64,
-                    (_, _, true) => i32::from_be_bytes([b[0], b[1], b[2], b[3]]) as i64,
+            raw.chunks_exact(size)
+                .map(|b| {
+                    let v = match (size, signed, big) {
+                        (1, _, _) => b[0] as i64,
+                        (2, _, false) => i16::from_le_bytes([b[0], b[1]]) as i64,
+                        (2, _, true) => i16::from_be_bytes([b[0], b[1]]) as i64,
+                        (_, _, false) => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64,
+                        (_, _, true) => i32::from_be_bytes([b[0], b[1], b[2], b[3]]) as i64,
+                    };
+                    u32::try_from(v).map_err(|_| negative(c, line, v))
                 })
-                .collect())
+                .collect()
         }
     }
 }
@@ -385,12 +397,6 @@ pub fn parse_tesr(
     };
     let (data_line, values) = values;
     let (dims, size, general_line) = general.expect("checked before **data");
-    if let Some(v) = values.iter().find(|&&v| v < 0) {
-        return Err(c.err(
-            data_line,
-            format!("expected voxel values ≥ 0 (0 is void), found {v}"),
-        ));
-    }
     let max = values.iter().copied().max().unwrap_or(0) as u64;
     // voxel value → cell position (1-based) and the ids of the positions
     let (positions, cell_ids): (Vec<u32>, Vec<u32>) = match (&ids, count) {
@@ -414,28 +420,27 @@ pub fn parse_tesr(
                     ),
                 ));
             }
-            (values.iter().map(|&v| v as u32).collect(), list.clone())
+            (values, list.clone())
         }
-        (None, Some(n)) if max <= n as u64 => (
-            values.iter().map(|&v| v as u32).collect(),
-            (1..=n as u32).collect(),
-        ),
+        (None, Some(n)) if max <= n as u64 => (values, (1..=n as u32).collect()),
         (None, _) => {
             // the values are ids: number them in increasing order
-            let mut distinct: Vec<i64> = values.iter().copied().filter(|&v| v > 0).collect();
-            distinct.sort_unstable();
-            distinct.dedup();
-            let position = |v: i64| match distinct.binary_search(&v) {
+            let distinct: Vec<u32> = values
+                .iter()
+                .copied()
+                .filter(|&v| v > 0)
+                .collect::<std::collections::BTreeSet<u32>>()
+                .into_iter()
+                .collect();
+            let position = |v: u32| match distinct.binary_search(&v) {
                 Ok(k) => k as u32 + 1,
                 Err(_) => 0,
             };
-            (
-                values
-                    .iter()
-                    .map(|&v| if v > 0 { position(v) } else { 0 })
-                    .collect(),
-                distinct.iter().map(|&v| v as u32).collect(),
-            )
+            let positions = values
+                .iter()
+                .map(|&v| if v > 0 { position(v) } else { 0 })
+                .collect();
+            (positions, distinct)
         }
     };
     if cell_ids.is_empty() || positions.iter().all(|&p| p == 0) {
