@@ -12,16 +12,16 @@
 //!   `*seed`, `*ori`, `*crysym` and the others are skipped.
 //! * `**data`: `ascii`, `binary8` (unsigned), `binary16`, `binary32` (signed,
 //!   little-endian) or `binary16_big`, `binary32_big`; the values inline (binary: the raw
-//!   bytes after the format word and the white space that follows it, as Neper reads them)
-//!   or in the file of `*file NAME`, relative to the `.tesr`'s folder. x varies fastest,
-//!   then y, then z. 0 is void.
+//!   bytes after the format word, its spaces and one line break, and followed by `***end`
+//!   or a `**section`) or in the file of `*file NAME`, relative to the `.tesr`'s folder
+//!   (binary: the whole file). x varies fastest, then y, then z. 0 is void.
 //! * Reading stops after `**data`; `**oridata`, `**oridef` and `***end` are not needed.
 //!   `**oridata`/`**oridef` in text before `**data` are skipped.
 //!
 //! With `*id`, a voxel value is a cell's position (1..=count) and `*id` gives its id.
-//! Without it, values up to the cell count are positions with ids 1..=count; otherwise the
-//! values are the ids themselves and are numbered in increasing order, as Neper does.
-//! `*group` is per position.
+//! Without it, the values are the cells' ids, as Neper reads them: if all are within the
+//! cell count, cell k (id k) is the k-th of `*group`; otherwise (sparse ids, or no count)
+//! the ids are numbered in increasing order and `*group` follows that order.
 //!
 //! Voxel (i, j, k), 1-based, spans `origin + (i − 1, j − 1, k − 1) ∘ size` to
 //! `origin + (i, j, k) ∘ size`. Lengths are multiplied by `scale` (m per file unit) and
@@ -73,6 +73,40 @@ impl<'a> Cursor<'a> {
             }
             self.pos += 1;
         }
+    }
+
+    /// Whether the next word (after white space) is exactly `word`, judged on the raw bytes
+    /// (binary voxel data may follow, which is not text), without consuming anything.
+    fn next_is(&self, word: &[u8]) -> bool {
+        // look ahead without moving: white space here may be the first voxel bytes
+        let start = self.bytes[self.pos..]
+            .iter()
+            .position(|b| !b.is_ascii_whitespace())
+            .map_or(self.bytes.len(), |k| self.pos + k);
+        let rest = &self.bytes[start..];
+        rest.starts_with(word) && rest.get(word.len()).is_none_or(|b| b.is_ascii_whitespace())
+    }
+
+    /// Move to the first byte of an inline binary block: past spaces and tabs and one line
+    /// break (`\n` or `\r\n`), which is what Neper writes after the format word. Unlike
+    /// Neper's reader, which skips every space, tab and newline, this keeps a first data
+    /// byte of 9, 10 or 32.
+    fn start_binary(&mut self) {
+        while matches!(self.bytes.get(self.pos), Some(b' ' | b'\t')) {
+            self.pos += 1;
+        }
+        if self.bytes[self.pos..].starts_with(b"\r\n") {
+            self.pos += 2;
+            self.line += 1;
+        } else if self.bytes.get(self.pos) == Some(&b'\n') {
+            self.pos += 1;
+            self.line += 1;
+        }
+    }
+
+    /// The line of the next word (the current line at the end).
+    fn next_line(&mut self) -> Result<usize, TessError> {
+        Ok(self.peek()?.map_or(self.line, |(l, _)| l))
     }
 
     /// The next word and its line, without consuming it.
@@ -162,7 +196,15 @@ fn data_format(c: &Cursor, line: usize, w: &str) -> Result<DataFormat, TessError
 }
 
 /// `n` voxel values from `c` (at its position) in `format`; negative values are an error.
-fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<u32>, TessError> {
+/// `whole_file`: `c` is a separate data file (`*file`), whose binary values start at its
+/// first byte and fill it (trailing white space allowed); otherwise the values are inline
+/// and must be followed by `***end` or a `**section`.
+fn read_values(
+    c: &mut Cursor,
+    format: DataFormat,
+    n: usize,
+    whole_file: bool,
+) -> Result<Vec<u32>, TessError> {
     let negative = |c: &Cursor, line: usize, v: i64| {
         c.err(
             line,
@@ -178,7 +220,9 @@ fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<u32>,
             })
             .collect(),
         DataFormat::Binary(size, signed, big) => {
-            c.skip_space();
+            if !whole_file {
+                c.start_binary();
+            }
             let line = c.line;
             let need = n * size;
             let have = c.bytes.len() - c.pos;
@@ -196,15 +240,17 @@ fn read_values(c: &mut Cursor, format: DataFormat, n: usize) -> Result<Vec<u32>,
             // format leaves a cut or missing marker
             c.skip_space();
             let rest = &c.bytes[c.pos..];
-            if !(rest.is_empty()
-                || [&b"***end"[..], b"**oridata", b"**oridef"]
-                    .iter()
-                    .any(|m| rest.starts_with(m)))
-            {
+            let ends_well = rest.is_empty()
+                || (!whole_file
+                    && [&b"***end"[..], b"**oridata", b"**oridef"]
+                        .iter()
+                        .any(|m| rest.starts_with(m)));
+            if !ends_well {
                 return Err(c.err(
                     line,
                     format!(
-                        "expected {n} voxel values of {size} byte(s) followed by `***end` or a `**section`, found other bytes after them (check the voxel counts and the data format)"
+                        "expected {n} voxel values of {size} byte(s) followed by {}, found other bytes after them (check the voxel counts and the data format)",
+                        if whole_file { "the end of the file" } else { "`***end` or a `**section`" }
                     ),
                 ));
             }
@@ -249,7 +295,7 @@ pub fn parse_tesr(
     let mut format_2_0: Option<DataFormat> = None;
     let mut general: Option<([usize; 3], DVec3, usize)> = None;
     let mut origin = DVec3::ZERO;
-    let mut count: Option<usize> = None;
+    let mut count: Option<(usize, usize)> = None;
     let mut ids: Option<(usize, Vec<u32>)> = None;
     let mut groups: Option<(usize, Vec<u32>)> = None;
     let values = loop {
@@ -272,32 +318,35 @@ pub fn parse_tesr(
                 }
             }
             "**general" => {
+                let dl = c.next_line()?;
                 let dim: usize = c.number("the dimension")?;
                 if dim != 3 {
                     return Err(c.err(
-                        line,
+                        dl,
                         format!("expected a 3-D grain map, found dimension {dim}"),
                     ));
                 }
+                let nl = c.next_line()?;
                 let mut dims = [0usize; 3];
                 for d in &mut dims {
                     *d = c.number("a voxel count")?;
                 }
+                if dims.contains(&0) {
+                    return Err(c.err(nl, format!("expected voxel counts ≥ 1, found {dims:?}")));
+                }
+                let sl = c.next_line()?;
                 let mut size = [0.0f64; 3];
                 for s in &mut size {
                     *s = c.number("a voxel size")?;
                 }
                 let size = DVec3::from_array(size);
-                if dims.contains(&0) || !(size.is_finite() && size.min_element() > 0.0) {
+                if !(size.is_finite() && size.min_element() > 0.0) {
                     return Err(c.err(
-                        line,
-                        format!(
-                            "expected voxel counts ≥ 1 and sizes > 0, found {dims:?} and {:?}",
-                            size.to_array()
-                        ),
+                        sl,
+                        format!("expected voxel sizes > 0, found {:?}", size.to_array()),
                     ));
                 }
-                general = Some((dims, size, line));
+                general = Some((dims, size, nl));
                 while let Some((sl, s)) = c.peek()?.filter(|(_, w)| !w.starts_with("**")) {
                     c.word(s)?;
                     if s == "*origin" {
@@ -316,11 +365,15 @@ pub fn parse_tesr(
             }
             "**cell" => {
                 if !c.at_star()? {
+                    let cl = c.next_line()?;
                     let n: usize = c.number("the cell count")?;
-                    if n == 0 {
-                        return Err(c.err(line, "expected a cell count of at least 1, found 0"));
+                    if n == 0 || n > MAX_VOXELS {
+                        return Err(c.err(
+                            cl,
+                            format!("expected a cell count in 1..={MAX_VOXELS}, found {n}"),
+                        ));
                     }
-                    count = Some(n);
+                    count = Some((cl, n));
                 }
                 while let Some((sl, s)) = c.peek()?.filter(|(_, w)| !w.starts_with("**")) {
                     c.word(s)?;
@@ -332,8 +385,18 @@ pub fn parse_tesr(
                 }
             }
             "**oridata" | "**oridef" => {
-                // orientations before the voxels: text only
-                let (fl, f) = c.word("the data format")?;
+                // orientations before the voxels: text only. 2.1 and later give a
+                // descriptor (`**oridata` only) and a format word; 2.0 reuses the data format.
+                let (fl, f) = match format_2_0 {
+                    Some(DataFormat::Ascii) => (line, "ascii"),
+                    Some(DataFormat::Binary(..)) => (line, "binary"),
+                    None => {
+                        if w == "**oridata" {
+                            c.word("the orientation descriptor")?;
+                        }
+                        c.word("the data format")?
+                    }
+                };
                 if f.starts_with("binary") {
                     return Err(c.err(
                         fl,
@@ -350,7 +413,7 @@ pub fn parse_tesr(
                 }
             }
             "**data" => {
-                let Some((dims, _, _)) = general else {
+                let Some((dims, _, dims_line)) = general else {
                     return Err(c.err(line, "expected `**general` before `**data`"));
                 };
                 let format = match format_2_0 {
@@ -366,11 +429,11 @@ pub fn parse_tesr(
                     .filter(|&n| n <= MAX_VOXELS)
                     .ok_or_else(|| {
                         c.err(
-                            line,
+                            dims_line,
                             format!("expected at most {MAX_VOXELS} voxels, found {dims:?}"),
                         )
                     })?;
-                if c.peek()?.is_some_and(|(_, w)| w == "*file") {
+                if c.next_is(b"*file") {
                     c.word("*file")?;
                     let (nl, name) = c.word("the data file's name")?;
                     let data = sibling(name).map_err(|e| {
@@ -378,9 +441,9 @@ pub fn parse_tesr(
                     })?;
                     let label = format!("{file} → {name}");
                     let mut d = Cursor::new(&data, &label);
-                    break (line, read_values(&mut d, format, n)?);
+                    break (line, read_values(&mut d, format, n, true)?);
                 }
-                break (line, read_values(&mut c, format, n)?);
+                break (line, read_values(&mut c, format, n, false)?);
             }
             other if other.starts_with("***") => {
                 return Err(c.err(line, format!("expected `**data` before `{other}`")));
@@ -397,6 +460,18 @@ pub fn parse_tesr(
     };
     let (data_line, values) = values;
     let (dims, size, general_line) = general.expect("checked before **data");
+    if let Some((cl, n)) = count
+        && n > values.len()
+    {
+        return Err(c.err(
+            cl,
+            format!(
+                "expected at most one cell per voxel ({} voxels), found a cell count of {n}",
+                values.len()
+            ),
+        ));
+    }
+    let count = count.map(|(_, n)| n);
     let max = values.iter().copied().max().unwrap_or(0) as u64;
     // voxel value → cell position (1-based) and the ids of the positions
     let (positions, cell_ids): (Vec<u32>, Vec<u32>) = match (&ids, count) {
@@ -422,9 +497,10 @@ pub fn parse_tesr(
             }
             (values, list.clone())
         }
+        // without `*id` the values are the cells' ids; all within the count: ids 1..=count
         (None, Some(n)) if max <= n as u64 => (values, (1..=n as u32).collect()),
         (None, _) => {
-            // the values are ids: number them in increasing order
+            // sparse ids: number them in increasing order
             let distinct: Vec<u32> = values
                 .iter()
                 .copied()
@@ -560,13 +636,34 @@ mod tests {
             assert!((t.cells[1].max - DVec3::new(1e-3, 2e-3, 1e-3)).length() < 1e-12);
         }
         // binary8 with a count and void voxels; a 2.0 file names the format in **format
-        let mut text = b"***tesr\n **format\n   2.0 binary8\n **general\n   3\n   2 1 1\n   1 1 1\n **cell\n   3\n **data\n".to_vec();
-        text.extend_from_slice(&[3, 0]);
+        let mut text = b"***tesr\n **format\n   2.0 binary8\n **general\n   3\n   3 1 1\n   1 1 1\n **cell\n   3\n **data\n".to_vec();
+        text.extend_from_slice(&[3, 0, 0]);
         let t = parse_tesr(&text, "c.tesr", 1.0, DVec3::ZERO, &none).unwrap();
         assert_eq!(t.cells.len(), 3);
         assert_eq!(t.cells[2].volume, 1.0);
         assert_eq!(t.cells[0].volume, 0.0);
-        assert_eq!(t.voxels.as_ref().unwrap().cells, vec![3, 0]);
+        assert_eq!(t.voxels.as_ref().unwrap().cells, vec![3, 0, 0]);
+    }
+
+    #[test]
+    fn binary_data_may_start_with_any_byte() {
+        // bytes that are not text (200 = C8 00) or are white space (10 = \n, 32 = space,
+        // 9 = tab) as the first voxel, inline and in a separate file
+        for first in [200i16, 10, 32, 9] {
+            let bytes: Vec<u8> = [first, 1].iter().flat_map(|v| v.to_le_bytes()).collect();
+            let text = tesr([2, 1, 1], 1.0, "", "binary16", &bytes);
+            let t = parse_tesr(&text, "f.tesr", 1.0, DVec3::ZERO, &none)
+                .unwrap_or_else(|e| panic!("first voxel {first}: {e}"));
+            let ids: Vec<u32> = t.cells.iter().map(|c| c.id).collect();
+            let mut expect = vec![1, first as u32];
+            expect.sort();
+            assert_eq!(ids, expect, "first voxel {first}");
+            let head = b"***tesr\n **format\n   2.2\n **general\n   3\n   2 1 1\n   1 1 1\n **data\n   binary16\n   *file m.raw\n***end\n";
+            let sib = |_: &str| -> Result<Vec<u8>, String> { Ok(bytes.clone()) };
+            let t = parse_tesr(head, "s.tesr", 1.0, DVec3::ZERO, &sib)
+                .unwrap_or_else(|e| panic!("file, first voxel {first}: {e}"));
+            assert_eq!(t.cells.iter().map(|c| c.id).collect::<Vec<_>>(), expect);
+        }
     }
 
     #[test]
@@ -624,11 +721,19 @@ mod tests {
             ),
             (
                 tesr([0, 1, 1], 1.0, "", "ascii", b""),
-                "line 4: expected voxel counts ≥ 1 and sizes > 0",
+                "line 6: expected voxel counts ≥ 1, found [0, 1, 1]",
+            ),
+            (
+                tesr([2, 1, 1], -1.0, "", "ascii", b"1 1"),
+                "line 7: expected voxel sizes > 0",
+            ),
+            (
+                tesr([2, 1, 1], 1.0, " **cell\n   3\n", "ascii", b"1 1"),
+                "line 9: expected at most one cell per voxel (2 voxels), found a cell count of 3",
             ),
             (
                 b"***tesr\n **format\n   2.2\n **general\n   2\n   2 2\n   1 1\n **data\n ascii\n 1 1 1 1\n".to_vec(),
-                "line 4: expected a 3-D grain map, found dimension 2",
+                "line 5: expected a 3-D grain map, found dimension 2",
             ),
             (
                 b"***tesr\n **format\n   3.0\n".to_vec(),
@@ -658,8 +763,16 @@ mod tests {
 
     #[test]
     fn text_orientation_sections_before_the_data_are_skipped() {
-        let text = b"***tesr\n **format\n   2.2\n **general\n   3\n   2 1 1\n   1 1 1\n  *hasvoid 0\n **oridata\n   ascii\n   euler-bunge:active\n   0 0 0\n   1 2 3\n **data\n   ascii\n   1 2\n **oridef\n   binary\n\x01\x02\n***end\n";
+        let text = b"***tesr\n **format\n   2.2\n **general\n   3\n   2 1 1\n   1 1 1\n  *hasvoid 0\n **oridata\n   euler-bunge:active\n   ascii\n   0 0 0\n   1 2 3\n **data\n   ascii\n   1 2\n **oridef\n   binary\n\x01\x02\n***end\n";
         let t = parse_tesr(text, "o.tesr", 1.0, DVec3::ZERO, &none).unwrap();
         assert_eq!(t.cells.len(), 2);
+        // binary orientations before the voxels cannot be skipped
+        let text = b"***tesr\n **format\n   2.2\n **general\n   3\n   2 1 1\n   1 1 1\n **oridata\n   euler-bunge:active\n   binary\n\x01\x02\n **data\n   ascii\n   1 2\n***end\n";
+        let e = parse_tesr(text, "o.tesr", 1.0, DVec3::ZERO, &none).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 10: expected `**data` before a binary `**oridata` section"),
+            "{e}"
+        );
     }
 }

@@ -267,7 +267,8 @@ impl ImportedCells {
     }
 
     /// The normal of the face that cells `a` and `b` (indices) share, from a to b, or
-    /// `None` if they share none (one lookup in [`ImportedCells::shared_faces`]).
+    /// `None` if they share none. It computes [`ImportedCells::shared_faces`] on every call;
+    /// the grain builder uses that list directly.
     pub fn shared_face_normal(&self, a: usize, b: usize) -> Option<DVec3> {
         let (lo, hi, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
         let key = (lo as u32, hi as u32);

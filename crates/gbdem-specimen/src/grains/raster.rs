@@ -61,38 +61,59 @@ impl VoxelMap {
     }
 
     /// The cell index (not plus one) of the non-void voxel nearest to `x` within `r` (m),
-    /// with its distance, if any. Distance: from `x` to the voxel's box.
+    /// with its distance, if any. Distance: from `x` to the voxel's box; ties: the lower
+    /// linear index. The search visits shells of voxels around the voxel nearest to `x`
+    /// (Chebyshev index distance s = 0, 1, …) and stops once a shell cannot be nearer than
+    /// the best voxel found or than `r`: every voxel of shell s is at least (s − 1) times the
+    /// smallest voxel edge away.
     fn nearest_within(&self, x: DVec3, r: f64) -> Option<(u32, f64)> {
-        let lo = ((x - r - self.origin) / self.voxel).floor();
-        let hi = ((x + r - self.origin) / self.voxel).floor();
-        let clamp = |v: f64, n: usize| v.clamp(0.0, n as f64 - 1.0) as usize;
-        let range = |a: usize| {
-            if hi[a] < 0.0 || lo[a] >= self.dims[a] as f64 {
-                None
-            } else {
-                Some((clamp(lo[a], self.dims[a]), clamp(hi[a], self.dims[a])))
+        if !(x.is_finite() && r.is_finite() && r >= 0.0) {
+            return None;
+        }
+        let f = (x - self.origin) / self.voxel;
+        let centre: [i64; 3] =
+            std::array::from_fn(|a| f[a].floor().clamp(0.0, self.dims[a] as f64 - 1.0) as i64);
+        let dims = self.dims.map(|d| d as i64);
+        let edge = self.voxel.min_element();
+        let max_shell = dims.iter().copied().max().unwrap_or(1);
+        let mut best: Option<(f64, usize, u32)> = None;
+        let visit = |i: i64, j: i64, k: i64, best: &mut Option<(f64, usize, u32)>| {
+            if i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2] {
+                return;
+            }
+            let v = self.index(i as usize, j as usize, k as usize);
+            let c = self.cells[v];
+            if c == 0 {
+                return;
+            }
+            let lower = self.origin + DVec3::new(i as f64, j as f64, k as f64) * self.voxel;
+            let d = (x - x.clamp(lower, lower + self.voxel)).length();
+            if d <= r && best.is_none_or(|(bd, bv, _)| (d, v) < (bd, bv)) {
+                *best = Some((d, v, c - 1));
             }
         };
-        let ((i0, i1), (j0, j1), (k0, k1)) = (range(0)?, range(1)?, range(2)?);
-        let mut best: Option<(u32, f64)> = None;
-        for k in k0..=k1 {
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let c = self.cells[self.index(i, j, k)];
-                    if c == 0 {
-                        continue;
-                    }
-                    let lower = self.origin + DVec3::new(i as f64, j as f64, k as f64) * self.voxel;
-                    let upper = lower + self.voxel;
-                    let d = (x - x.clamp(lower, upper)).length();
-                    // visited in increasing linear index, so a tie keeps the lower one
-                    if d <= r && best.is_none_or(|(_, bd)| d < bd) {
-                        best = Some((c - 1, d));
+        for s in 0..=max_shell {
+            let floor = (s - 1).max(0) as f64 * edge;
+            if floor > r || best.is_some_and(|(bd, _, _)| floor > bd) {
+                break;
+            }
+            let [ci, cj, ck] = centre;
+            for k in ck - s..=ck + s {
+                for j in cj - s..=cj + s {
+                    if (k - ck).abs() == s || (j - cj).abs() == s {
+                        for i in ci - s..=ci + s {
+                            visit(i, j, k, &mut best);
+                        }
+                    } else {
+                        visit(ci - s, j, k, &mut best);
+                        if s > 0 {
+                            visit(ci + s, j, k, &mut best);
+                        }
                     }
                 }
             }
         }
-        best
+        best.map(|(d, _, c)| (c, d))
     }
 
     /// The cell index of every particle centre (see the module documentation). Centres
@@ -113,12 +134,27 @@ impl VoxelMap {
     }
 
     /// Every pair of cells that touch across voxel faces: (a, b, unit normal from a to b)
-    /// with a < b, sorted by (a, b). A pair whose face area vectors cancel (no net
-    /// direction) is left out.
+    /// with a < b, sorted by (a, b). A pair whose net face area is less than half its gross
+    /// face area (a curved or wrapped boundary, whose net direction says little, or an
+    /// enclosed cell, whose net is zero) is left out, so its joints take the seed-to-seed
+    /// direction.
     pub(crate) fn shared_faces(&self) -> Vec<(u32, u32, DVec3)> {
         let [nx, ny, nz] = self.dims;
-        // net face count per axis of each pair, oriented from the lower cell to the higher
-        let mut net: BTreeMap<(u32, u32), [i64; 3]> = BTreeMap::new();
+        // per pair: net face count per axis, oriented from the lower cell to the higher,
+        // and gross count per axis; consecutive faces often belong to the same pair, so the
+        // current pair's counts are kept aside until another pair comes
+        type Counts = ([i64; 3], [i64; 3]);
+        fn add(all: &mut BTreeMap<(u32, u32), Counts>, pair: Option<((u32, u32), Counts)>) {
+            if let Some((k, c)) = pair {
+                let e = all.entry(k).or_insert(([0; 3], [0; 3]));
+                for ax in 0..3 {
+                    e.0[ax] += c.0[ax];
+                    e.1[ax] += c.1[ax];
+                }
+            }
+        }
+        let mut all: BTreeMap<(u32, u32), Counts> = BTreeMap::new();
+        let mut current: Option<((u32, u32), Counts)> = None;
         let mut touch = |a: u32, b: u32, axis: usize| {
             if a == 0 || b == 0 || a == b {
                 return;
@@ -129,7 +165,14 @@ impl VoxelMap {
             } else {
                 ((b - 1, a - 1), -1)
             };
-            net.entry(key).or_insert([0; 3])[axis] += sign;
+            if current.as_ref().is_none_or(|(k, _)| *k != key) {
+                add(&mut all, current.take());
+                current = Some((key, ([0; 3], [0; 3])));
+            }
+            if let Some((_, c)) = current.as_mut() {
+                c.0[axis] += sign;
+                c.1[axis] += 1;
+            }
         };
         for k in 0..nz {
             for j in 0..ny {
@@ -147,12 +190,16 @@ impl VoxelMap {
                 }
             }
         }
+        add(&mut all, current.take());
         let v = self.voxel;
         let area = DVec3::new(v.y * v.z, v.x * v.z, v.x * v.y);
-        net.into_iter()
-            .filter_map(|((a, b), n)| {
-                let s = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * area;
-                (s != DVec3::ZERO).then(|| (a, b, s.normalize()))
+        let vector = |n: [i64; 3]| DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * area;
+        all.into_iter()
+            .filter_map(|((a, b), (net, gross))| {
+                let (s, g) = (vector(net), vector(gross));
+                // gross area: the faces are axis-aligned, so their areas add per axis
+                let gross_area = g.x + g.y + g.z;
+                (s.length() >= 0.5 * gross_area && s != DVec3::ZERO).then(|| (a, b, s.normalize()))
             })
             .collect()
     }
@@ -361,6 +408,75 @@ mod tests {
                 count: 1, first: 0, ..
             }) => {}
             other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn an_enclosed_cell_gets_no_face_normal() {
+        // cell 2 is one voxel inside cell 1: its six faces cancel
+        let t = cells(
+            map(
+                [3, 3, 3],
+                |i, j, k| if (i, j, k) == (1, 1, 1) { 2 } else { 1 },
+            ),
+            2,
+        );
+        assert!(t.shared_faces().is_empty());
+        // a cell on a corner (three faces, all outward along +x, +y, +z) keeps its normal
+        let t = cells(
+            map(
+                [3, 3, 3],
+                |i, j, k| if (i, j, k) == (0, 0, 0) { 1 } else { 2 },
+            ),
+            2,
+        );
+        let n = t.shared_faces()[0].2;
+        assert!((n - DVec3::ONE.normalize()).length() < 1e-12, "{n}");
+    }
+
+    #[test]
+    fn the_shell_search_finds_the_nearest_voxel_as_a_full_scan_does() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let dims = [12, 10, 8];
+        let mut m = map(dims, |_, _, _| 0);
+        m.voxel = DVec3::new(1e-3, 0.7e-3, 1.3e-3);
+        m.origin = DVec3::new(-2e-3, 1e-3, 0.5e-3);
+        for c in &mut m.cells {
+            // mostly void, three cells
+            *c = if rng.random::<f64>() < 0.8 {
+                0
+            } else {
+                rng.random_range(1..=3)
+            };
+        }
+        let lo = m.origin - DVec3::splat(3e-3);
+        let span = DVec3::new(12e-3, 7e-3, 10.4e-3) + DVec3::splat(6e-3);
+        for _ in 0..3000 {
+            let x = lo + DVec3::new(rng.random(), rng.random(), rng.random()) * span;
+            let r = rng.random::<f64>() * 4e-3;
+            // the full scan, ties to the lower linear index
+            let mut full: Option<(f64, usize, u32)> = None;
+            for k in 0..dims[2] {
+                for j in 0..dims[1] {
+                    for i in 0..dims[0] {
+                        let v = m.index(i, j, k);
+                        if m.cells[v] == 0 {
+                            continue;
+                        }
+                        let lower = m.origin + DVec3::new(i as f64, j as f64, k as f64) * m.voxel;
+                        let d = (x - x.clamp(lower, lower + m.voxel)).length();
+                        if d <= r && full.is_none_or(|(bd, bv, _)| (d, v) < (bd, bv)) {
+                            full = Some((d, v, m.cells[v] - 1));
+                        }
+                    }
+                }
+            }
+            assert_eq!(
+                m.nearest_within(x, r),
+                full.map(|(d, _, c)| (c, d)),
+                "x = {x}, r = {r}"
+            );
         }
     }
 
