@@ -29,8 +29,22 @@ pub fn run(args: &CheckArgs) -> Result<()> {
                 format!("{name} {}", if ok { "yes" } else { "no" })
             })
             .collect();
+        // a raster also says its grid, in mm (the scaled, shifted frame of the specimen)
+        let grid = imported.cells.voxels.as_ref().map_or(String::new(), |m| {
+            // to the nanometre, without trailing zeros
+            let one = |x: f64| format!("{}", (x * 1e9).round() / 1e6);
+            let mm = |v: glam::DVec3| format!("{} × {} × {}", one(v.x), one(v.y), one(v.z));
+            format!(
+                " (a voxel map of {} × {} × {} voxels of {} mm from ({}) mm)",
+                m.dims[0],
+                m.dims[1],
+                m.dims[2],
+                mm(m.voxel),
+                mm(m.origin).replace(" × ", ", ")
+            )
+        });
         println!(
-            "grains.tessellation_file: {} cells; covers: {}",
+            "grains.tessellation_file: {} cells{grid}; covers: {}",
             imported.cells.cells.len(),
             covered.join(", ")
         );

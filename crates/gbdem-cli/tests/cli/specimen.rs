@@ -229,6 +229,14 @@ fn a_neper_raster_cuts_the_grains_as_the_same_polyhedra_do() {
     );
     assert!(sa == sb, "the two specimens differ");
 
+    // `gbdem check` gives the grid in the specimen's frame
+    let o = run(&["check", raster_material.to_str().unwrap()]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("128 cells (a voxel map of 8 × 8 × 16 voxels of 2.5 × 2.5 × 2.5 mm from (-10, -10, 0) mm); covers: specimen no, quick specimen yes"),
+        "{text}"
+    );
+
     // a raster with a cut data block: exit 2, the file and line named, no folder
     let mut cut = box_grid_tesr();
     cut.truncate(cut.len() - 100);
