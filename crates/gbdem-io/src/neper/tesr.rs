@@ -212,13 +212,17 @@ fn read_values(
         )
     };
     match format {
-        DataFormat::Ascii => (0..n)
-            .map(|_| {
-                let line = c.peek()?.map_or(c.line, |(l, _)| l);
+        DataFormat::Ascii => {
+            // at most one value per two bytes: a count from a damaged header allocates
+            // no more than the file can hold
+            let mut out = Vec::with_capacity(n.min(c.bytes.len() / 2 + 1));
+            for _ in 0..n {
+                let line = c.next_line()?;
                 let v = c.number::<i64>("a voxel value (a whole number)")?;
-                u32::try_from(v).map_err(|_| negative(c, line, v))
-            })
-            .collect(),
+                out.push(u32::try_from(v).map_err(|_| negative(c, line, v))?);
+            }
+            Ok(out)
+        }
         DataFormat::Binary(size, signed, big) => {
             if !whole_file {
                 c.start_binary();
@@ -758,6 +762,45 @@ mod tests {
                 .to_string();
             assert!(e.starts_with("bad.tesr: line"), "{e}");
             assert!(e.contains(needle), "{needle:?} not in {e:?}");
+        }
+    }
+
+    #[test]
+    fn damaged_files_give_errors_not_panics() {
+        // 20,000 copies of an ascii and a binary16 file with random bytes replaced, inserted
+        // or cut off; each must parse or fail with an error
+        let ascii = tesr(
+            [2, 2, 2],
+            0.5,
+            " **cell\n   2\n  *id\n   7 9\n  *group\n   2 1\n",
+            "ascii",
+            b"1 1 1 1 2 2 2 2",
+        );
+        let bytes: Vec<u8> = (0..8i16).flat_map(|v| (v % 3).to_le_bytes()).collect();
+        let binary = tesr([2, 2, 2], 0.5, "", "binary16", &bytes);
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |m: usize| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            ((state >> 33) as usize) % m.max(1)
+        };
+        let noise = b"0123456789 -.*\n\t\x00\xff";
+        for k in 0..20_000 {
+            let mut t = if k % 2 == 0 {
+                ascii.clone()
+            } else {
+                binary.clone()
+            };
+            for _ in 0..1 + next(4) {
+                let at = next(t.len());
+                match next(3) {
+                    0 => t[at] = noise[next(noise.len())],
+                    1 => t.insert(at, noise[next(noise.len())]),
+                    _ => t.truncate(at.max(1)),
+                }
+            }
+            let _ = super::super::parse_tessellation(&t, "d.tesr", 1e-3, DVec3::ZERO, &none);
         }
     }
 
