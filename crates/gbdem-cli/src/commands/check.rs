@@ -48,6 +48,16 @@ pub fn run(args: &CheckArgs) -> Result<()> {
             imported.cells.cells.len(),
             covered.join(", ")
         );
+        if let Some(m) = &imported.cells.voxels {
+            let (edge, radius) = (m.voxel.max_element(), 0.5 * full.packing.diameter_min);
+            if edge > radius {
+                println!(
+                    "note: voxels up to {} mm are larger than the smallest particle radius ({} mm), so near a grain boundary the voxel staircase, not the boundary, decides a particle's grain",
+                    (edge * 1e9).round() / 1e6,
+                    (radius * 1e9).round() / 1e6
+                );
+            }
+        }
     }
     Ok(())
 }

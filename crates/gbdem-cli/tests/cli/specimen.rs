@@ -236,6 +236,13 @@ fn a_neper_raster_cuts_the_grains_as_the_same_polyhedra_do() {
         text.contains("128 cells (a voxel map of 8 × 8 × 16 voxels of 2.5 × 2.5 × 2.5 mm from (-10, -10, 0) mm); covers: specimen no, quick specimen yes"),
         "{text}"
     );
+    // 2.5 mm voxels against 0.48 mm particle radii
+    assert!(
+        text.contains(
+            "note: voxels up to 2.5 mm are larger than the smallest particle radius (0.48 mm)"
+        ),
+        "{text}"
+    );
 
     // a raster with a cut data block: exit 2, the file and line named, no folder
     let mut cut = box_grid_tesr();
