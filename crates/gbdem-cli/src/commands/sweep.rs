@@ -2,9 +2,10 @@
 //! several seeds, cases in parallel, finished cases skipped on a re-run; then `sweep.csv`,
 //! `points.csv`, `fits.json` and the fit figures.
 //!
-//! Also the case runner the studies commands share ([`run_jobs`]): N workers (N = `--threads`,
-//! default all cores), each running one case at a time in its own one-thread rayon pool, so
-//! every case gives the same result whatever the thread count. A case is a lab command run
+//! Also the case runner the studies commands share ([`run_jobs`]): `--threads` /
+//! `--threads-per-case` workers (at least one), each running one case at a time in its own
+//! rayon pool of `--threads-per-case` threads (`calibrate`: one), so every case gives the same
+//! result whatever the thread counts. A case is a lab command run
 //! in its own folder through the lab commands' public entry points: a folder with a finished
 //! run is read back, one with an interrupted run (its `run.json`) is resumed, an empty one is
 //! started. A folder holding a run of another case (other material text, seed or test) is an
