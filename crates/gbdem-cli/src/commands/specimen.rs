@@ -116,6 +116,10 @@ pub fn summary(s: &Specimen, model: &Model) -> serde_json::Value {
         },
         "tessellation_file": imported.map(|i| i.cells.source.clone()),
         "tessellation_cells": imported.map(|i| i.cells.cells.len()),
+        "tessellation_voxels": imported.and_then(|i| i.cells.voxels.as_ref()).map(|m| m.dims),
+        "tessellation_voxel_mm": imported
+            .and_then(|i| i.cells.voxels.as_ref())
+            .map(|m| (m.voxel * 1e3).to_array()),
         "mean_particles_per_grain": stats.mean_particles_per_grain,
         "mineral_fractions": fractions,
         "grains_per_mineral": per_mineral,

@@ -203,6 +203,12 @@ fn a_neper_raster_cuts_the_grains_as_the_same_polyhedra_do() {
     let a = json(&boxes.join("summary.json"));
     let b = json(&voxels.join("summary.json"));
     assert_eq!(b["tessellation_cells"].as_u64(), Some(128));
+    assert_eq!(b["tessellation_voxels"], serde_json::json!([8, 8, 16]));
+    assert_eq!(
+        b["tessellation_voxel_mm"],
+        serde_json::json!([2.5, 2.5, 2.5])
+    );
+    assert!(a["tessellation_voxels"].is_null());
     assert!(
         b["tessellation_file"]
             .as_str()
