@@ -78,6 +78,10 @@ pub struct CalibrateArgs {
     /// again with the same folder to continue.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Threads per lab run of an evaluation (default 1): an evaluation's runs (seeds × tests)
+    /// go `--threads` / this many at a time. Results are identical for any value.
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,

@@ -26,6 +26,8 @@ const MARKER: &str = "calibrate.toml";
 struct CliEvaluator<'a> {
     out: PathBuf,
     problem: &'a CalProblem,
+    /// Threads of each lab run of an evaluation.
+    threads_per_case: usize,
     quiet: bool,
     failure: Option<anyhow::Error>,
 }
@@ -99,7 +101,7 @@ impl Evaluator for CliEvaluator<'_> {
             r.needs,
             &format!("evaluation {}", r.index),
         );
-        match run_jobs(&jobs, 1, true) {
+        match run_jobs(&jobs, self.threads_per_case, true) {
             Ok(results) => Ok(measure(&lab_runs(&jobs, results))),
             Err(e) => {
                 let msg = format!("{e:#}");
@@ -245,6 +247,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     let mut ev = CliEvaluator {
         out: out.clone(),
         problem: &problem,
+        threads_per_case: args.threads_per_case,
         quiet: args.quiet,
         failure: None,
     };

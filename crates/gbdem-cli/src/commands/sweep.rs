@@ -4,7 +4,7 @@
 //!
 //! Also the case runner the studies commands share ([`run_jobs`]): `--threads` /
 //! `--threads-per-case` workers (at least one), each running one case at a time in its own
-//! rayon pool of `--threads-per-case` threads (`calibrate`: one), so every case gives the same
+//! rayon pool of `--threads-per-case` threads, so every case gives the same
 //! result whatever the thread counts. A case is a lab command run
 //! in its own folder through the lab commands' public entry points: a folder with a finished
 //! run is read back, one with an interrupted run (its `run.json`) is resumed, an empty one is
