@@ -101,7 +101,7 @@ impl Evaluator for CliEvaluator<'_> {
             r.needs,
             &format!("evaluation {}", r.index),
         );
-        match run_jobs(&jobs, self.threads_per_case, true) {
+        match run_jobs(&jobs, self.threads_per_case, true, &|| {}) {
             Ok(results) => Ok(measure(&lab_runs(&jobs, results))),
             Err(e) => {
                 let msg = format!("{e:#}");

@@ -8,9 +8,10 @@
 //! Folders: `table1/seed<s>/{ucs,brazilian,triaxial_<σ3>mpa}`, `clay/` and `grains/` (sweep
 //! folders with `sweep.csv`, `points.csv`, `fits.json`), `figures/`.
 //!
-//! `--report-only` runs nothing and reports the runs finished so far; while some are missing
-//! the report is `report-partial.md`/`.html` (figures in `figures/partial/`, sweep files not
-//! written), headed by the list of missing runs, so it can be read during a long reproduction.
+//! While runs are missing, the report is `report-partial.md`/`.html` (figures in
+//! `figures/partial/`, sweep files not written), headed by the list of missing runs, so it can
+//! be read during a long reproduction: the reproduction rewrites it after each run it
+//! finishes, and `--report-only` writes it (or the final report) without running anything.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -255,6 +256,165 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         prepare_study_dir(&out, MARKER)?;
         Some(crate::commands::common::lock_folder(&out)?)
     };
+    // the report of `results` (`None`: not finished): the final one when every run has
+    // finished, else the partial one; `say`: print the verdicts and where it went
+    let report = |results: &[Option<JobResult>], say: bool| -> Result<()> {
+        let missing: Vec<&str> = jobs
+            .iter()
+            .zip(results)
+            .filter(|(_, r)| r.is_none())
+            .map(|(j, _)| j.label.as_str())
+            .collect();
+        let partial = !missing.is_empty();
+        let (stem, fig_rel) = if partial {
+            ("report-partial", "figures/partial")
+        } else {
+            ("report", "figures")
+        };
+        let (t1_res, rest) = results.split_at(t1_jobs.len());
+        let (clay_res, grain_res) = rest.split_at(clay_jobs.len());
+        let compute_seconds: f64 = results
+            .iter()
+            .flatten()
+            .filter_map(|r| {
+                r.summary
+                    .get("wall_seconds")
+                    .and_then(serde_json::Value::as_f64)
+            })
+            .sum();
+        let mut threads_per_run: Vec<u64> = results
+            .iter()
+            .flatten()
+            .filter_map(|r| r.summary.get("threads").and_then(serde_json::Value::as_u64))
+            .collect();
+        threads_per_run.sort_unstable();
+        threads_per_run.dedup();
+
+        let figs = out.join(fig_rel);
+        std::fs::create_dir_all(&figs)?;
+        let sweep_out = |name: &str| (!partial).then(|| out.join(name));
+        let max_strain = cfg.loading.max_axial_strain;
+        let table1 = (!t1_jobs.is_empty())
+            .then(|| table1_study(&table1_runs(&t1_jobs, t1_res), &confinements, max_strain));
+        let strain_limited: Vec<String> = jobs
+            .iter()
+            .zip(results)
+            .filter_map(|(j, r)| {
+                r.as_ref()
+                    .filter(|r| failure::peak_at_strain_limit(&r.summary, max_strain))
+                    .map(|_| j.label.clone())
+            })
+            .collect();
+        let clay_study = match &clay {
+            Some(spec) => {
+                let o = finish_sweep(spec, sweep_out("clay").as_deref(), clay_res)?;
+                let mut c = clay_study(&o.points, &o.stats, &o.table);
+                files::figures::clay_figure(&figs.join("fig7_clay_fraction.png"), &c)
+                    .map_err(study_error)?;
+                c.figure = Some(format!("{fig_rel}/fig7_clay_fraction.png"));
+                Some(c)
+            }
+            None => None,
+        };
+        let grain_study = match &grains {
+            Some(spec) => {
+                let o = finish_sweep(spec, sweep_out("grains").as_deref(), grain_res)?;
+                let mut g = grain_study(&o.points, &o.stats, &o.table);
+                files::figures::grain_figure(&figs.join("fig12_grain_size.png"), &g)
+                    .map_err(study_error)?;
+                g.figure = Some(format!("{fig_rel}/fig12_grain_size.png"));
+                Some(g)
+            }
+            None => None,
+        };
+        let mut figures = Vec::new();
+        if let (Some(j), Some(Some(_))) = (t1_jobs.first(), t1_res.first()) {
+            let rel = j.dir.strip_prefix(&out).unwrap_or(&j.dir).to_path_buf();
+            for f in run_figures(&j.dir) {
+                figures.push((
+                    rel.join(&f).to_string_lossy().into_owned(),
+                    format!("{f} of the first Table-1 UCS run ({})", rel.display()),
+                ));
+            }
+        }
+        let specimen = if scale.quick() {
+            format!(
+                "The material's quick specimen ([specimen.quick]), {:.4} of the paper's 50 × 100 mm specimen volume; sizes other than the paper's change the numbers, so the trends are the point of a quick reproduction.",
+                ratio
+            )
+        } else {
+            "The paper's 50 × 100 mm specimen.".to_string()
+        };
+        let mut notes = vec![readings_note(&base)];
+        if !args.set.is_empty() {
+            notes.push(format!(
+                "Every run applies these overrides to the material: {}.",
+                args.set.join(", ")
+            ));
+        }
+        let data = ReproduceData {
+            scale: scale.name().into(),
+            scale_note: specimen,
+            seeds: seeds.clone(),
+            runs: results.len(),
+            missing: missing.iter().map(|m| m.to_string()).collect(),
+            wall_seconds: started.elapsed().as_secs_f64(),
+            compute_seconds,
+            workers: worker_count(args.threads_per_case, jobs.len()),
+            threads_per_run,
+            version: version().into(),
+            table1,
+            clay: clay_study,
+            grains: grain_study,
+            max_axial_strain: max_strain,
+            strain_limited,
+            figures,
+            notes: notes
+                .into_iter()
+                .chain([format!(
+                    "Paper values: Table 1 (simulation and lab columns), the abstract (peak strength {}→{} MPa over h = 0.15–0.75; crack shares {} % shear and {} % inter-grain), Eqs. 1–3 as printed, and the grain-size section (UCS {}–{} MPa; inter-grain share {}→{} %).",
+                    paper::CLAY_PEAK_ENDS_MPA.0,
+                    paper::CLAY_PEAK_ENDS_MPA.1,
+                    paper::SHEAR_SHARE_PCT,
+                    paper::INTER_SHARE_PCT,
+                    paper::GRAIN_UCS_RANGE_MPA.0,
+                    paper::GRAIN_UCS_RANGE_MPA.1,
+                    paper::GRAIN_INTER_SHARE_PCT.0,
+                    paper::GRAIN_INTER_SHARE_PCT.1
+                )])
+                .collect(),
+        };
+        let doc = reproduce_document(&data);
+        files::report::write_report(&out, stem, &doc).map_err(study_error)?;
+        if !partial {
+            // the final report replaces any partial one
+            for f in ["report-partial.md", "report-partial.html"] {
+                let _ = std::fs::remove_file(out.join(f));
+            }
+            let _ = std::fs::remove_dir_all(out.join("figures/partial"));
+        }
+        if say {
+            let at = doc.blocks.iter().position(
+                |b| matches!(b, gbdem_studies::report::Block::Heading(_, t) if t == "Verdicts"),
+            );
+            if let Some(gbdem_studies::report::Block::List(items)) =
+                at.and_then(|i| doc.blocks.get(i + 1))
+            {
+                for i in items {
+                    eprintln!("- {i}");
+                }
+            }
+            if partial {
+                eprintln!("{} of {} runs not finished", missing.len(), results.len());
+            }
+            eprintln!(
+                "→ {}/{stem}.md and {stem}.html ({:.1} min)",
+                out.display(),
+                started.elapsed().as_secs_f64() / 60.0
+            );
+        }
+        Ok(())
+    };
     let results: Vec<Option<JobResult>> = if args.report_only {
         if !out.join(MARKER).exists() {
             return Err(input(format!(
@@ -294,164 +454,24 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
                 out.display()
             );
         }
-        run_jobs(&jobs, args.threads_per_case, args.quiet)?
+        // after each finished case, the partial report of the cases finished so far (one
+        // writer at a time; a failure to write it does not stop the runs)
+        let writing = std::sync::Mutex::new(());
+        let refresh = || {
+            let Ok(_one) = writing.lock() else { return };
+            let done: Vec<Option<JobResult>> =
+                jobs.iter().map(|j| j.finished().ok().flatten()).collect();
+            if done.iter().any(Option::is_none)
+                && let Err(e) = report(&done, false)
+                && !args.quiet
+            {
+                eprintln!("warning: the partial report was not written: {e:#}");
+            }
+        };
+        run_jobs(&jobs, args.threads_per_case, args.quiet, &refresh)?
             .into_iter()
             .map(Some)
             .collect()
     };
-    let missing: Vec<&str> = jobs
-        .iter()
-        .zip(&results)
-        .filter(|(_, r)| r.is_none())
-        .map(|(j, _)| j.label.as_str())
-        .collect();
-    let partial = !missing.is_empty();
-    let (stem, fig_rel) = if partial {
-        ("report-partial", "figures/partial")
-    } else {
-        ("report", "figures")
-    };
-    let (t1_res, rest) = results.split_at(t1_jobs.len());
-    let (clay_res, grain_res) = rest.split_at(clay_jobs.len());
-    let compute_seconds: f64 = results
-        .iter()
-        .flatten()
-        .filter_map(|r| {
-            r.summary
-                .get("wall_seconds")
-                .and_then(serde_json::Value::as_f64)
-        })
-        .sum();
-    let mut threads_per_run: Vec<u64> = results
-        .iter()
-        .flatten()
-        .filter_map(|r| r.summary.get("threads").and_then(serde_json::Value::as_u64))
-        .collect();
-    threads_per_run.sort_unstable();
-    threads_per_run.dedup();
-
-    let figs = out.join(fig_rel);
-    std::fs::create_dir_all(&figs)?;
-    let sweep_out = |name: &str| (!partial).then(|| out.join(name));
-    let max_strain = cfg.loading.max_axial_strain;
-    let table1 = (!t1_jobs.is_empty())
-        .then(|| table1_study(&table1_runs(&t1_jobs, t1_res), &confinements, max_strain));
-    let strain_limited: Vec<String> = jobs
-        .iter()
-        .zip(&results)
-        .filter_map(|(j, r)| {
-            r.as_ref()
-                .filter(|r| failure::peak_at_strain_limit(&r.summary, max_strain))
-                .map(|_| j.label.clone())
-        })
-        .collect();
-    let clay_study = match &clay {
-        Some(spec) => {
-            let o = finish_sweep(spec, sweep_out("clay").as_deref(), clay_res)?;
-            let mut c = clay_study(&o.points, &o.stats, &o.table);
-            files::figures::clay_figure(&figs.join("fig7_clay_fraction.png"), &c)
-                .map_err(study_error)?;
-            c.figure = Some(format!("{fig_rel}/fig7_clay_fraction.png"));
-            Some(c)
-        }
-        None => None,
-    };
-    let grain_study = match &grains {
-        Some(spec) => {
-            let o = finish_sweep(spec, sweep_out("grains").as_deref(), grain_res)?;
-            let mut g = grain_study(&o.points, &o.stats, &o.table);
-            files::figures::grain_figure(&figs.join("fig12_grain_size.png"), &g)
-                .map_err(study_error)?;
-            g.figure = Some(format!("{fig_rel}/fig12_grain_size.png"));
-            Some(g)
-        }
-        None => None,
-    };
-    let mut figures = Vec::new();
-    if let (Some(j), Some(Some(_))) = (t1_jobs.first(), t1_res.first()) {
-        let rel = j.dir.strip_prefix(&out).unwrap_or(&j.dir).to_path_buf();
-        for f in run_figures(&j.dir) {
-            figures.push((
-                rel.join(&f).to_string_lossy().into_owned(),
-                format!("{f} of the first Table-1 UCS run ({})", rel.display()),
-            ));
-        }
-    }
-    let specimen = if scale.quick() {
-        format!(
-            "The material's quick specimen ([specimen.quick]), {:.4} of the paper's 50 × 100 mm specimen volume; sizes other than the paper's change the numbers, so the trends are the point of a quick reproduction.",
-            ratio
-        )
-    } else {
-        "The paper's 50 × 100 mm specimen.".to_string()
-    };
-    let mut notes = vec![readings_note(&base)];
-    if !args.set.is_empty() {
-        notes.push(format!(
-            "Every run applies these overrides to the material: {}.",
-            args.set.join(", ")
-        ));
-    }
-    let data = ReproduceData {
-        scale: scale.name().into(),
-        scale_note: specimen,
-        seeds: seeds.clone(),
-        runs: results.len(),
-        missing: missing.iter().map(|m| m.to_string()).collect(),
-        wall_seconds: started.elapsed().as_secs_f64(),
-        compute_seconds,
-        workers: worker_count(args.threads_per_case, jobs.len()),
-        threads_per_run,
-        version: version().into(),
-        table1,
-        clay: clay_study,
-        grains: grain_study,
-        max_axial_strain: max_strain,
-        strain_limited,
-        figures,
-        notes: notes
-            .into_iter()
-            .chain([format!(
-                "Paper values: Table 1 (simulation and lab columns), the abstract (peak strength {}→{} MPa over h = 0.15–0.75; crack shares {} % shear and {} % inter-grain), Eqs. 1–3 as printed, and the grain-size section (UCS {}–{} MPa; inter-grain share {}→{} %).",
-                paper::CLAY_PEAK_ENDS_MPA.0,
-                paper::CLAY_PEAK_ENDS_MPA.1,
-                paper::SHEAR_SHARE_PCT,
-                paper::INTER_SHARE_PCT,
-                paper::GRAIN_UCS_RANGE_MPA.0,
-                paper::GRAIN_UCS_RANGE_MPA.1,
-                paper::GRAIN_INTER_SHARE_PCT.0,
-                paper::GRAIN_INTER_SHARE_PCT.1
-            )])
-            .collect(),
-    };
-    let doc = reproduce_document(&data);
-    files::report::write_report(&out, stem, &doc).map_err(study_error)?;
-    if !partial {
-        // the final report replaces any partial one
-        for f in ["report-partial.md", "report-partial.html"] {
-            let _ = std::fs::remove_file(out.join(f));
-        }
-        let _ = std::fs::remove_dir_all(out.join("figures/partial"));
-    }
-    if !args.quiet {
-        let at = doc.blocks.iter().position(
-            |b| matches!(b, gbdem_studies::report::Block::Heading(_, t) if t == "Verdicts"),
-        );
-        if let Some(gbdem_studies::report::Block::List(items)) =
-            at.and_then(|i| doc.blocks.get(i + 1))
-        {
-            for i in items {
-                eprintln!("- {i}");
-            }
-        }
-        if partial {
-            eprintln!("{} of {} runs not finished", missing.len(), results.len());
-        }
-        eprintln!(
-            "→ {}/{stem}.md and {stem}.html ({:.1} min)",
-            out.display(),
-            started.elapsed().as_secs_f64() / 60.0
-        );
-    }
-    Ok(())
+    report(&results, !args.quiet)
 }

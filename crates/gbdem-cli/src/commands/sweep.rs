@@ -233,9 +233,15 @@ pub fn worker_count(per_case: usize, jobs: usize) -> usize {
 /// Run the jobs on [`worker_count`] workers, one case each at a time, each case in a pool of
 /// `per_case` threads (results are identical for any value); results in job order. Progress unless `quiet`: one line per finished
 /// job on stderr, and on a terminal a bar per running case (step, strain, stress, cracks,
-/// ETA) under a count of finished cases. The first error stops the dispatch of new jobs and is returned once the
+/// ETA) under a count of finished cases. `on_done` is called on the worker's thread after each
+/// case that this call ran to its end (not for cases read back). The first error stops the dispatch of new jobs and is returned once the
 /// running ones have stopped.
-pub fn run_jobs(jobs: &[Job], per_case: usize, quiet: bool) -> Result<Vec<JobResult>> {
+pub fn run_jobs(
+    jobs: &[Job],
+    per_case: usize,
+    quiet: bool,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<JobResult>> {
     let workers = worker_count(per_case, jobs.len());
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
@@ -318,8 +324,12 @@ pub fn run_jobs(jobs: &[Job], per_case: usize, quiet: bool) -> Result<Vec<JobRes
                         Ok(_) => {}
                         Err(_) => stop.store(true, Ordering::SeqCst),
                     }
+                    let fresh = matches!(&r, Ok(res) if !res.earlier);
                     if let Ok(mut all) = results.lock() {
                         all[i] = Some(r);
+                    }
+                    if fresh {
+                        on_done();
                     }
                 }
             });
@@ -480,7 +490,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             out.display()
         );
     }
-    let results = run_jobs(&jobs, args.threads_per_case, args.quiet)?;
+    let results = run_jobs(&jobs, args.threads_per_case, args.quiet, &|| {})?;
     let results: Vec<Option<JobResult>> = results.into_iter().map(Some).collect();
     let outcome = finish_sweep(&spec, Some(&out), &results)?;
     if !args.quiet {

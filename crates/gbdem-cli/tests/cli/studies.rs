@@ -16,7 +16,9 @@
 //!   reproduction on a 12 × 24 mm cylinder (UCS, Brazilian, one triaxial to 1 % strain) writes
 //!   `report.md`; with one run folder removed, `reproduce --report-only` writes
 //!   `report-partial.md` naming that run, runs nothing and leaves `report.md` alone; on a
-//!   folder without a reproduction it is an input error (exit code 2).
+//!   folder without a reproduction it is an input error (exit code 2); run again, the
+//!   reproduction rewrites the partial report after each case it finishes and replaces it by
+//!   the final one at the end.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -333,9 +335,10 @@ fn interrupted_sweep_skips_finished_cases() {
 fn report_only_reports_the_finished_runs_and_runs_nothing() {
     let dir = temp_dir("report-only");
     let out = dir.join("repro");
-    let reproduce = |extra: &[&str]| {
+    // a small Table-1 + clay reproduction on `threads` threads
+    let command = |threads: &str| {
         let mut c = gbdem();
-        c.args(["--threads", "2", "reproduce", "--scale", "quick"])
+        c.args(["--threads", threads, "reproduce", "--scale", "quick"])
             .args(["--only", "table1,clay", "--quiet", "--out"])
             .arg(&out);
         for s in [
@@ -348,8 +351,9 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
         ] {
             c.args(["--set", s]);
         }
-        c.args(extra).output().unwrap()
+        c
     };
+    let reproduce = |extra: &[&str]| command("2").args(extra).output().unwrap();
     let none = reproduce(&["--seeds", "1", "--report-only"]);
     assert_rejected(&none, "no reproduction here (no reproduce.json)");
     assert!(!out.exists(), "--report-only made the output folder");
@@ -416,9 +420,31 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
     assert!(md.contains("| Cohesion c (MPa) | – |"), "{md}");
     assert!(out.join("report-partial.html").exists());
 
-    // running the reproduction again makes the two runs and replaces the partial report
-    let done = reproduce(&["--seeds", "1"]);
+    // running the reproduction again makes the two runs, one at a time; after the first it
+    // rewrites the partial report (7 of 8), and at the end the final report replaces it
+    std::fs::remove_file(out.join("report-partial.md")).unwrap();
+    let mut child = command("1")
+        .args(["--seeds", "1"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut saw_refresh = false;
+    let t = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        assert!(
+            t.elapsed() < Duration::from_secs(600),
+            "the re-run never ended"
+        );
+        saw_refresh |= std::fs::read_to_string(out.join("report-partial.md"))
+            .is_ok_and(|md| md.contains("## Partial report: 7 of 8 lab runs finished"));
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let done = child.wait_with_output().unwrap();
     assert!(done.status.success(), "{}", stderr(&done));
+    assert!(
+        saw_refresh,
+        "no partial report of 7 of 8 runs while the last one ran"
+    );
     assert!(tri.exists() && h75.exists());
     assert!(!out.join("report-partial.md").exists() && !out.join("figures/partial").exists());
     assert!(
