@@ -789,12 +789,13 @@ fn finish(
 ///   `group_minerals[k − 1]` and no relabelling takes place (the fractions are then
 ///   only reported against the targets); a cell without a group or with a group past
 ///   the map is an error. Otherwise the minerals follow the volume fractions
-///   ([`imported::minerals_by_fraction`] with `rng`, then the relabelling of
+///   (grains in an order shuffled with `rng` take minerals by cumulative volume, then the relabelling of
 ///   [`GrainConfig::fraction_goal`], checked against
 ///   [`GrainConfig::max_fraction_error`]).
-/// * The grain seeds are the cells' generators with weight 0 and the cell's
-///   equivalent-sphere diameter (6V/π)^⅓; boundary normals are the shared faces' normals
-///   ([`GrainStructure::facet_normals`]).
+/// * The grain seeds are the cells' generators (voxel cells: their voxel centroids) with
+///   weight 0 and the cell's equivalent-sphere diameter (6V/π)^⅓; boundary normals are the
+///   shared faces' normals (voxel cells: their net face area, [`raster`]), in
+///   [`GrainStructure::facet_normals`].
 ///
 /// `config.sizing` and `config.tessellation` are not used.
 pub fn build_grains_from_cells(
