@@ -1,7 +1,7 @@
 //! # gbdem-engine
 //!
 //! The discrete-element engine of gbdem: spheres, walls, contact detection, the linear,
-//! parallel-bond and smooth-joint contact models, and a deterministic parallel step.
+//! parallel-bond, smooth-joint and flat-joint contact models, and a deterministic parallel step.
 //!
 //! * SI units everywhere (m, kg, s, N, Pa).
 //! * No printing and no file I/O: the engine emits [`CrackEvent`]s and exposes its state; the

@@ -9,7 +9,8 @@ use crate::math::Vec3;
 pub enum TimeStepMode {
     /// Automatic: Δt = `safety` × min over particles of min(√(m/k_tran), √(I/k_rot)), from the
     /// per-particle stiffness sums (physics.md §2.2), refreshed every
-    /// [`StepParams::timestep_refresh_interval`] steps and after every neighbour-list rebuild.
+    /// [`StepParams::timestep_refresh_interval`] steps, in [`crate::World::prepare`] and after bond
+    /// installation.
     Auto {
         /// Safety factor f (dimensionless, 0 < f ≤ 1).
         safety: f64,

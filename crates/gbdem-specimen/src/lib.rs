@@ -1,8 +1,9 @@
 //! # gbdem-specimen
 //!
 //! Specimen genesis for gbdem: vessels, packings in the PFC material-genesis style, the
-//! Laguerre mineral-grain structure, and the assignment of parallel bonds (inside grains) and
-//! smooth joints (on grain boundaries). SI units throughout; no printing, no file I/O.
+//! mineral-grain structure (gbdem's Laguerre cells, or imported Neper `.tess` cells and `.tesr`
+//! voxel maps), and the assignment of parallel bonds or flat joints (inside grains) and smooth
+//! joints, parallel bonds or flat joints (on grain boundaries). SI units throughout; no printing, no file I/O.
 
 pub mod bench;
 pub mod error;

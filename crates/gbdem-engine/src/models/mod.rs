@@ -5,7 +5,7 @@
 //! | linear (PFC `linear`) | [`linear`] | every unbonded ball–ball and ball–wall contact |
 //! | linear parallel bond (PFC `linearpbond`) | [`parallel_bond`] | intra-grain contacts |
 //! | smooth joint (PFC `smoothjoint`) | [`smooth_joint`] | grain-boundary contacts |
-//! | flat joint (PFC `flatjoint`) | [`flat_joint`] | intra-grain contacts, instead of parallel bonds |
+//! | flat joint (PFC `flatjoint`) | [`flat_joint`] | intra-grain contacts instead of parallel bonds, and grain boundaries with `grains.boundary = "flat-joint"` |
 //!
 //! Each model has one documentation page in `docs/models/` and one golden-value data file in
 //! `crates/gbdem-engine/tests/data/`. The force pass in [`crate::step`] computes the
