@@ -13,8 +13,8 @@ use clap::{Args, Parser, Subcommand};
     long_about = None
 )]
 pub struct Cli {
-    /// Worker threads (default: all cores). Results are identical for any value.
-    #[arg(long, global = true)]
+    /// Worker threads, 1–1024 (default: all cores). Results are identical for any value.
+    #[arg(long, global = true, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads: Option<usize>,
     /// The command to run.
     #[command(subcommand)]
@@ -62,7 +62,7 @@ pub struct SweepArgs {
     pub out: Option<PathBuf>,
     /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
     /// are identical for any value; more threads per case finish each case sooner.
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]
@@ -80,7 +80,7 @@ pub struct CalibrateArgs {
     pub out: Option<PathBuf>,
     /// Threads per lab run of an evaluation (default 1): an evaluation's runs (seeds × tests)
     /// go `--threads` / this many at a time. Results are identical for any value.
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]
@@ -139,7 +139,7 @@ pub struct ReproduceArgs {
     pub report_only: bool,
     /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
     /// are identical for any value; more threads per case finish each case sooner.
-    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
     /// No progress lines.
     #[arg(long)]

@@ -15,7 +15,9 @@ where
         }
         b = b.num_threads(n);
     }
-    let pool = b.build()?;
+    let pool = b
+        .build()
+        .map_err(|e| crate::exit::input(format!("--threads: cannot start the threads: {e}")))?;
     pool.install(f)
 }
 

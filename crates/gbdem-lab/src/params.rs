@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use gbdem_specimen::Vessel;
+
 use crate::error::LabError;
 
 /// Which test.
@@ -26,6 +28,32 @@ impl TestKind {
             TestKind::Brazilian => "brazilian",
             TestKind::Triaxial { .. } => "triaxial",
         }
+    }
+
+    /// Check that this test can run on a specimen made in `vessel`: UCS on a cylinder or
+    /// prism, triaxial on a cylinder, Brazilian on a disc.
+    pub fn check_vessel(&self, vessel: &Vessel) -> Result<(), LabError> {
+        let ok = matches!(
+            (self, vessel),
+            (
+                TestKind::Ucs,
+                Vessel::Cylinder { .. } | Vessel::Prism { .. }
+            ) | (TestKind::Triaxial { .. }, Vessel::Cylinder { .. })
+                | (TestKind::Brazilian, Vessel::Disc { .. })
+        );
+        if ok {
+            return Ok(());
+        }
+        let needs = match self {
+            TestKind::Ucs => "a cylinder or prism specimen",
+            TestKind::Triaxial { .. } => "a cylinder specimen",
+            TestKind::Brazilian => "a disc specimen (made with the Brazilian vessel)",
+        };
+        Err(LabError::Specimen(format!(
+            "the {} test needs {needs}, not a {}",
+            self.name(),
+            vessel.shape_name()
+        )))
     }
 }
 
@@ -108,5 +136,36 @@ impl LoadingParams {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_test_accepts_only_its_specimen_shapes() {
+        let cylinder = Vessel::Cylinder {
+            diameter: 0.05,
+            height: 0.1,
+        };
+        let prism = Vessel::Prism {
+            width: 0.05,
+            depth: 0.05,
+            height: 0.1,
+        };
+        let disc = Vessel::Disc {
+            diameter: 0.05,
+            thickness: 0.025,
+        };
+        let triaxial = TestKind::Triaxial { confinement: 1e6 };
+        let ok = |k: TestKind, v: &Vessel| k.check_vessel(v).is_ok();
+        assert!(ok(TestKind::Ucs, &cylinder) && ok(TestKind::Ucs, &prism));
+        assert!(!ok(TestKind::Ucs, &disc));
+        assert!(ok(triaxial, &cylinder) && !ok(triaxial, &prism) && !ok(triaxial, &disc));
+        assert!(ok(TestKind::Brazilian, &disc));
+        assert!(!ok(TestKind::Brazilian, &cylinder) && !ok(TestKind::Brazilian, &prism));
+        let e = triaxial.check_vessel(&prism).unwrap_err().to_string();
+        assert!(e.contains("needs a cylinder") && e.contains("prism"), "{e}");
     }
 }

@@ -156,6 +156,7 @@ impl LabRun {
         params: LoadingParams,
     ) -> Result<Self, LabError> {
         params.validate()?;
+        kind.check_vessel(&specimen.vessel)?;
         let Specimen {
             mut world,
             vessel,
@@ -174,21 +175,10 @@ impl LabRun {
         let (platens, axis, area0, radius0);
         match kind {
             TestKind::Ucs | TestKind::Triaxial { .. } => {
-                if matches!(vessel, Vessel::Disc { .. }) {
-                    return Err(LabError::Specimen(format!(
-                        "a {} test needs a cylinder or prism specimen, not a Brazilian disc",
-                        kind.name()
-                    )));
-                }
                 platens = [0, 1];
                 axis = Vec3::Z;
                 match vessel {
                     Vessel::Prism { .. } => {
-                        if matches!(kind, TestKind::Triaxial { .. }) {
-                            return Err(LabError::Specimen(
-                                "the triaxial test needs a cylinder specimen".into(),
-                            ));
-                        }
                         let w = plane_position(&world, 3) - plane_position(&world, 2);
                         let d = plane_position(&world, 5) - plane_position(&world, 4);
                         area0 = w * d;
@@ -211,10 +201,7 @@ impl LabRun {
             }
             TestKind::Brazilian => {
                 let Vessel::Disc { thickness, .. } = vessel else {
-                    return Err(LabError::Specimen(
-                        "the Brazilian test needs a disc specimen (made with the Brazilian vessel)"
-                            .into(),
-                    ));
+                    unreachable!("checked by TestKind::check_vessel")
                 };
                 for w in &mut world.walls {
                     w.enabled = false;

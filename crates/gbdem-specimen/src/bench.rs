@@ -46,10 +46,7 @@ pub fn bench_world(particles: usize, model: BenchModel, seed: u64) -> Result<Wor
         wall_emod: 1.1e9,
         ..PackingParams::default()
     };
-    let mean_volume = {
-        let (a, b) = (params.diameter_min, params.diameter_max);
-        std::f64::consts::PI / 6.0 * (b.powi(4) - a.powi(4)) / (4.0 * (b - a))
-    };
+    let mean_volume = params.mean_particle_volume();
     let side = (particles as f64 * mean_volume / (1.0 - params.porosity)).cbrt();
     let vessel = Vessel::Prism {
         width: side,

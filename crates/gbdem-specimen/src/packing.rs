@@ -109,7 +109,32 @@ impl Default for PackingParams {
     }
 }
 
+/// The most particles a packing may hold (a 50 × 100 mm cylinder of the mudstone preset holds
+/// about 70,000).
+pub const MAX_PARTICLES: usize = 20_000_000;
+
 impl PackingParams {
+    /// Mean particle volume (m³) of the size distribution: π/6 · E[d³].
+    pub fn mean_particle_volume(&self) -> f64 {
+        let (lo, hi) = (self.diameter_min, self.diameter_max);
+        let mean_d3 = if hi <= lo {
+            lo * lo * lo
+        } else {
+            match self.distribution {
+                // d uniform on [lo, hi]: E[d³] = (hi⁴ − lo⁴) / (4 (hi − lo))
+                SizeDistribution::UniformByNumber => (hi.powi(4) - lo.powi(4)) / (4.0 * (hi - lo)),
+                // number density ∝ d⁻³: E[d³] = 2 (hi − lo) / (lo⁻² − hi⁻²)
+                SizeDistribution::UniformByVolume => 2.0 * (hi - lo) / (lo.powi(-2) - hi.powi(-2)),
+            }
+        };
+        std::f64::consts::PI / 6.0 * mean_d3
+    }
+
+    /// Expected particle count in `vessel`: (1 − porosity) · V / mean particle volume.
+    pub fn expected_particle_count(&self, vessel: &Vessel) -> f64 {
+        (1.0 - self.porosity) * vessel.volume() / self.mean_particle_volume()
+    }
+
     /// Check the parameters against the vessel.
     pub fn validate(&self, vessel: &Vessel) -> Result<(), SpecimenError> {
         let bad = |key: &str, msg: String| Err(SpecimenError::invalid(key, msg));
@@ -159,6 +184,20 @@ impl PackingParams {
         if !(self.contact_emod > 0.0) || !(self.wall_emod > 0.0) || !(self.density > 0.0) {
             return bad("genesis", "moduli and density must be > 0".into());
         }
+        let n = self.expected_particle_count(vessel);
+        if !(n <= 0.9 * MAX_PARTICLES as f64) {
+            return bad(
+                "particles.diameter_min_mm",
+                format!(
+                    "a specimen of {:.4e} mm³ with particles of {:.3}–{:.3} mm would hold about \
+                     {n:.3e} particles; at most {MAX_PARTICLES} are supported (use larger \
+                     particles or a smaller specimen)",
+                    vessel.volume() * 1e9,
+                    self.diameter_min * 1e3,
+                    self.diameter_max * 1e3,
+                ),
+            );
+        }
         Ok(())
     }
 }
@@ -186,7 +225,8 @@ pub struct PackingReport {
     pub phase_steps: Vec<(String, u64)>,
 }
 
-/// Draw diameters (m) until their solid volume reaches `target_volume` (m³).
+/// Draw diameters (m) until their solid volume reaches `target_volume` (m³), or until there
+/// are more than [`MAX_PARTICLES`] (which [`make_packing`] then reports as an error).
 pub fn draw_diameters(
     params: &PackingParams,
     target_volume: f64,
@@ -195,7 +235,7 @@ pub fn draw_diameters(
     let (lo, hi) = (params.diameter_min, params.diameter_max);
     let mut out = Vec::new();
     let mut volume = 0.0;
-    while volume < target_volume {
+    while volume < target_volume && out.len() <= MAX_PARTICLES {
         let u: f64 = rng.random();
         let d = if hi == lo {
             lo
@@ -299,7 +339,7 @@ pub fn make_packing(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let target = (1.0 - params.porosity) * vessel.volume();
     let diameters = draw_diameters(params, target, &mut rng);
-    if diameters.len() > 20_000_000 {
+    if diameters.len() > MAX_PARTICLES {
         return Err(SpecimenError::invalid(
             "vessel",
             format!("{} particles are too many", diameters.len()),

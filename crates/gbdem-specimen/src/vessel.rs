@@ -48,6 +48,15 @@ pub enum Vessel {
 }
 
 impl Vessel {
+    /// The shape's name as the material file spells it: "cylinder", "prism" or "disc".
+    pub fn shape_name(&self) -> &'static str {
+        match self {
+            Vessel::Cylinder { .. } => "cylinder",
+            Vessel::Prism { .. } => "prism",
+            Vessel::Disc { .. } => "disc",
+        }
+    }
+
     /// Interior volume (m³).
     pub fn volume(&self) -> f64 {
         match *self {

@@ -491,12 +491,30 @@ impl SweepSpec {
                 }
             }
         };
+        let explicit = f.name.is_some();
         let name = f.name.unwrap_or_else(|| {
             origin
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "sweep".into())
         });
+        // the name becomes a folder name (`runs/sweep-NAME`), so it may not leave `runs/`
+        if explicit
+            && (name.is_empty()
+                || name.starts_with('.')
+                || !name
+                    .chars()
+                    .all(|c| c.is_alphanumeric() || "._=+-, ".contains(c)))
+        {
+            return Err(StudyError::input(
+                origin,
+                "name",
+                format!(
+                    "expected a name of letters, digits, spaces and . _ = + - , not starting \
+                     with '.' (it names the output folder), got {name:?}"
+                ),
+            ));
+        }
         Ok(SweepSpec {
             name,
             material,

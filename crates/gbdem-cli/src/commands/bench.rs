@@ -32,8 +32,12 @@ fn parse_layout(text: &str) -> Result<(u8, u8)> {
 
 /// Run the benchmark and print its figures.
 pub fn run(args: &BenchArgs) -> Result<()> {
-    if args.particles < 100 {
-        return Err(input("--particles must be at least 100"));
+    let max = gbdem_specimen::packing::MAX_PARTICLES / 2;
+    if !(100..=max).contains(&args.particles) {
+        return Err(input(format!(
+            "--particles: expected a count in 100..={max}, got {}",
+            args.particles
+        )));
     }
     if !(0.0..=1.0).contains(&args.joints) {
         return Err(input(format!(

@@ -20,6 +20,9 @@ use crate::commands::sweep::{
     Job, model_args, prepare_study_dir, run_jobs, study_error, validate_jobs,
 };
 
+/// Up to this many parameters every corner of the box is checked before a calibration starts.
+const MAX_CORNER_PARAMETERS: usize = 8;
+
 /// Marker file of a calibration folder (a copy of the specification).
 const MARKER: &str = "calibrate.toml";
 
@@ -205,12 +208,26 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
                 .map_or("cal".into(), |s| s.to_string_lossy().into_owned())
         ))
     });
-    // the start and both corners of the box must give valid material files
-    let corners = [
-        problem.start(),
-        problem.parameters.iter().map(|p| p.min).collect(),
-        problem.parameters.iter().map(|p| p.max).collect(),
-    ];
+    // the start and the corners of the box must give valid material files (all 2ⁿ corners
+    // up to n = MAX_CORNER_PARAMETERS, else the all-minimum and all-maximum ones), so that a
+    // calibration does not stop at an invalid point half-way
+    let n = problem.parameters.len();
+    let mut corners: Vec<Vec<f64>> = vec![problem.start()];
+    if n <= MAX_CORNER_PARAMETERS {
+        for mask in 0..1usize << n {
+            corners.push(
+                problem
+                    .parameters
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| if mask >> k & 1 == 1 { p.max } else { p.min })
+                    .collect(),
+            );
+        }
+    } else {
+        corners.push(problem.parameters.iter().map(|p| p.min).collect());
+        corners.push(problem.parameters.iter().map(|p| p.max).collect());
+    }
     for x in &corners {
         let jobs = eval_jobs(
             &problem,

@@ -326,8 +326,22 @@ fn start(
             .map(|c| c * 1e-6)
             .collect();
     }
-    if let Some(s) = &args.specimen {
-        specimen::load(s)?;
+    // the specimen each test will run on must have the test's shape (checked again by
+    // `LabRun::new`, but here before any folder is made)
+    let main_vessel = match &args.specimen {
+        Some(s) => specimen::load(s)?.vessel,
+        None if command == "brazilian" => model.config.brazilian_disc,
+        None => model.config.vessel,
+    };
+    let kinds: &[TestKind] = match command {
+        "ucs" => &[TestKind::Ucs],
+        "brazilian" => &[TestKind::Brazilian],
+        "triaxial" => &[TestKind::Triaxial { confinement: 0.0 }],
+        _ => &[TestKind::Ucs, TestKind::Triaxial { confinement: 0.0 }],
+    };
+    for k in kinds {
+        k.check_vessel(&main_vessel)
+            .map_err(|e| input(format!("{e} (specimen.shape)")))?;
     }
     // imported grain cells must cover what this command will generate (`--specimen` replaces
     // the main specimen, or the disc of `brazilian`; `characterize` still makes its disc)
@@ -338,10 +352,15 @@ fn start(
     if command == "characterize" || (command == "brazilian" && !given) {
         specimen::check(&model, true)?;
     }
-    for &c in &confinements {
-        if !(c >= 0.0) {
+    for (n, &c) in confinements.iter().enumerate() {
+        if !(c.is_finite() && c >= 0.0) {
             return Err(input(format!(
-                "--confinement-mpa: confining stresses must be ≥ 0, got {c}"
+                "--confinement-mpa: confining stresses must be finite numbers ≥ 0, got {c}"
+            )));
+        }
+        if confinements[..n].contains(&c) {
+            return Err(input(format!(
+                "--confinement-mpa: confining stresses must be distinct, got {c} twice"
             )));
         }
     }

@@ -33,6 +33,9 @@ use crate::commands::sweep::{
 };
 use crate::exit::input;
 
+/// The most seeds per point `--seeds` accepts (each seed is a full set of the study's runs).
+const MAX_SEEDS: u64 = 1000;
+
 const MARKER: &str = "reproduce.json";
 
 fn table1_jobs(
@@ -181,10 +184,11 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         ScaleArg::Quick => Scale::Quick,
         ScaleArg::Paper => Scale::Paper,
     };
-    if args.seeds == 0 {
-        return Err(input(
-            "--seeds: at least one seed is needed (the paper's study uses ≥ 3)",
-        ));
+    if !(1..=MAX_SEEDS).contains(&args.seeds) {
+        return Err(input(format!(
+            "--seeds: expected a count in 1..={MAX_SEEDS} (the paper's study uses ≥ 3), got {}",
+            args.seeds
+        )));
     }
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let material = match &args.config {

@@ -413,7 +413,19 @@ pub fn validate_jobs(jobs: &[Job]) -> Result<()> {
         if seen.contains(&&j.model.set) {
             continue;
         }
-        load_model(&j.model).with_context(|| format!("case {}", j.label))?;
+        let model = load_model(&j.model).with_context(|| format!("case {}", j.label))?;
+        let (kind, vessel) = match j.test {
+            TestSpec::Ucs => (TestKind::Ucs, model.config.vessel),
+            TestSpec::Brazilian => (TestKind::Brazilian, model.config.brazilian_disc),
+            TestSpec::Triaxial { confinement_mpa } => (
+                TestKind::Triaxial {
+                    confinement: confinement_mpa * 1e6,
+                },
+                model.config.vessel,
+            ),
+        };
+        kind.check_vessel(&vessel)
+            .map_err(|e| input(format!("case {}: {e} (specimen.shape)", j.label)))?;
         seen.push(&j.model.set);
     }
     Ok(())

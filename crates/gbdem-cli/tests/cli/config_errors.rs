@@ -81,6 +81,51 @@ fn validation_errors_name_the_key() {
             Box::new(|t: String| t.replace("platen_speed_m_s = 0.05", "platen_speed_m_s = -0.05")),
             vec!["loading.platen_speed_m_s"],
         ),
+        (
+            "huge_modulus.toml",
+            Box::new(|t: String| t.replacen("emod_gpa = 1.1", "emod_gpa = 1e300", 1)),
+            vec!["minerals.clay.emod_gpa", "10000"],
+        ),
+        (
+            "skin.toml",
+            Box::new(|t: String| t.replace("skin_mm = 0.03", "skin_mm = 1000.0")),
+            vec!["engine.skin_mm", "diameter_max_mm"],
+        ),
+        (
+            "gap.toml",
+            Box::new(|t: String| t.replace("install_gap_mm = 0.0", "install_gap_mm = 50.0")),
+            vec!["genesis.install_gap_mm", "diameter_max_mm"],
+        ),
+        (
+            "stages.toml",
+            Box::new(|t: String| t.replace("steps_per_stage = 40", "steps_per_stage = 0")),
+            vec!["genesis.steps_per_stage"],
+        ),
+        (
+            "confinements.toml",
+            Box::new(|t: String| t.replace("[1.0, 2.0, 4.0]", "[1.0, 2.0, 1.0]")),
+            vec!["loading.confinement_mpa[2]", "distinct"],
+        ),
+        (
+            "grain_count.toml",
+            Box::new(|t: String| {
+                t.replace("sizing = \"crystal-size\"", "sizing = \"count\"\ncount = 2")
+            }),
+            vec!["grains.count", "4..="],
+        ),
+        (
+            "tiny_particles.toml",
+            Box::new(|t: String| {
+                t.replace("diameter_min_mm = 0.96", "diameter_min_mm = 0.04")
+                    .replace("diameter_max_mm = 1.92", "diameter_max_mm = 0.06")
+            }),
+            vec!["particles.diameter_min_mm", "20000000"],
+        ),
+        (
+            "curve.toml",
+            Box::new(|t: String| t.replace("[lab]", "[lab]\ncurve_csv = \"no-such-curve.csv\"")),
+            vec!["lab.curve_csv", "no-such-curve.csv"],
+        ),
     ];
     for (name, edit, needles) in cases {
         let path = edited_preset(&dir, name, edit);
@@ -124,6 +169,48 @@ fn bad_flags_are_rejected_without_creating_the_output_folder() {
     expect_rejected(
         &["reproduce", "--threads-per-case", "0", "--out", o],
         &["--threads-per-case"],
+    );
+    expect_rejected(
+        &[
+            "triaxial",
+            "--quick",
+            "--confinement-mpa",
+            "inf",
+            "--out",
+            o,
+        ],
+        &["--confinement-mpa", "finite"],
+    );
+    expect_rejected(
+        &[
+            "triaxial",
+            "--quick",
+            "--confinement-mpa",
+            "1,1",
+            "--out",
+            o,
+        ],
+        &["--confinement-mpa", "distinct"],
+    );
+    // a test on a specimen of the wrong shape is refused before genesis
+    let prism = edited_preset(&dir, "prism.toml", |t| {
+        t.replace(
+            "[specimen.quick]\nshape = \"cylinder\"\ndiameter_mm = 20.0",
+            "[specimen.quick]\nshape = \"prism\"\nwidth_mm = 20.0\ndepth_mm = 20.0",
+        )
+    });
+    let prism = prism.to_str().unwrap();
+    expect_rejected(
+        &["triaxial", "--quick", "--config", prism, "--out", o],
+        &["triaxial test needs a cylinder", "prism", "specimen.shape"],
+    );
+    expect_rejected(
+        &["reproduce", "--seeds", "100000", "--out", o],
+        &["--seeds"],
+    );
+    expect_rejected(
+        &["ucs", "--quick", "--threads", "100000", "--out", o],
+        &["--threads"],
     );
     assert!(
         !out.exists(),

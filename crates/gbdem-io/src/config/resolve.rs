@@ -14,7 +14,8 @@
 //!   wall modulus is `platens.emod_gpa`;
 //! * the platen speed is per platen: `loading.platen_speed_m_s` with `speed_applies_to =
 //!   "each-platen"`, half of it with `"total"`;
-//! * `lab.curve_csv` is resolved against the material file's folder and made absolute.
+//! * `lab.curve_csv` is resolved against the material file's folder, made absolute and read
+//!   once to check it.
 
 use std::path::{Path, PathBuf};
 
@@ -262,15 +263,23 @@ fn targets(t: &PaperSection, curve_csv: Option<PathBuf>) -> LabTargets {
     }
 }
 
-/// `lab.curve_csv` resolved against the folder of `origin` and made absolute.
+/// `lab.curve_csv` resolved against the folder of `origin` and made absolute; the file is read
+/// once here, so that a missing or malformed curve is an input error before any run starts.
 pub(crate) fn resolve_curve_path(
     origin: &Path,
     lab: &LabSection,
 ) -> Result<Option<PathBuf>, Issue> {
-    lab.curve_csv
-        .as_deref()
-        .map(|c| absolute_from(origin, "lab.curve_csv", c))
-        .transpose()
+    let Some(c) = lab.curve_csv.as_deref() else {
+        return Ok(None);
+    };
+    let path = absolute_from(origin, "lab.curve_csv", c)?;
+    crate::table::read_xy(&path).map_err(|e| {
+        Issue::new(
+            "lab.curve_csv",
+            format!("expected a readable two-column strain, stress CSV: {e}"),
+        )
+    })?;
+    Ok(Some(path))
 }
 
 /// `grains.tessellation_file` as an absolute path (relative ones from the material file's

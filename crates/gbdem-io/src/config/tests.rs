@@ -523,6 +523,14 @@ fn non_positive_values_are_rejected() {
         "minerals.quartz.pb_ten_mpa",
     );
     error(&["interface.ten_mpa=inf"], "interface.ten_mpa");
+    // a value whose key names a unit is capped, so that it stays finite in SI
+    let e = error(&["minerals.clay.emod_gpa=1e300"], "minerals.clay.emod_gpa");
+    assert!(e.message.contains("expected a number ≤ 10000"), "{e}");
+    error(&["interface.ten_mpa=2e6"], "interface.ten_mpa");
+    error(
+        &["loading.platen_speed_m_s=1e4"],
+        "loading.platen_speed_m_s",
+    );
     error(&["minerals.clay.fric=-0.1"], "minerals.clay.fric");
     error(&["minerals.clay.pb_fa_deg=90"], "minerals.clay.pb_fa_deg");
     error(&["lab.poisson=0.5"], "lab.poisson");
@@ -865,7 +873,22 @@ fn curve_csv_is_relative_to_the_file() {
         .unwrap()
         .replace("[lab]\n", "[lab]\ncurve_csv = \"curves/ucs.csv\"\n");
     std::fs::write(&path, text).unwrap();
+    // the curve is read while the file is checked: a missing one is an error on its key
+    let e = MaterialFile::load(&path).unwrap_err().to_string();
+    assert!(e.contains("lab.curve_csv") && e.contains("ucs.csv"), "{e}");
+    std::fs::create_dir_all(sub_dir.join("curves")).unwrap();
+    std::fs::write(
+        sub_dir.join("curves/ucs.csv"),
+        "strain,stress\n0,0\n0.01,5\n",
+    )
+    .unwrap();
+    std::fs::write(sub_dir.join("curves/bad.csv"), "strain,stress\n0;0\n").unwrap();
     let f = MaterialFile::load(&path).unwrap();
+    let e = f
+        .with_overrides(&["lab.curve_csv=\"curves/bad.csv\""])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("lab.curve_csv") && e.contains("line 2"), "{e}");
     let r = f.resolve().unwrap();
     let expected = std::path::absolute(sub_dir.join("curves/ucs.csv")).unwrap();
     assert_eq!(r.targets.curve_csv.as_deref(), Some(expected.as_path()));

@@ -3,14 +3,17 @@
 //!
 //! Checks (the first failure is reported):
 //!
+//! * every number is finite, and one whose key names a unit is at most [`MAX_GPA`],
+//!   [`MAX_MPA`], [`MAX_MM`] or [`MAX_M_S`];
 //! * `name` is not empty;
 //! * every specimen has exactly the dimension keys of its shape, each a finite number > 0, and
 //!   is at least 3 × `particles.diameter_max_mm` in every dimension (also the quick specimen
 //!   and both Brazilian discs);
 //! * `particles`: diameters > 0, `diameter_min_mm` ≤ `diameter_max_mm`;
 //! * `genesis`: porosity in (0, 1), radius factor in (0, 1], stages and step counts ≥ 1,
-//!   ratios and tolerances > 0, stress and gap ≥ 0, growth cap ≥ 1, damping in [0, 1);
-//! * `grains.count` ≥ 1 is given when `grains.sizing = "count"`; `grains.fj_nr` in 1..=8,
+//!   ratios and tolerances > 0, stress ≥ 0, gap in [0, `particles.diameter_max_mm`], growth
+//!   cap ≥ 1, damping in [0, 1);
+//! * `grains.count` (at least the number of minerals, at most 10⁷) is given when `grains.sizing = "count"`; `grains.fj_nr` in 1..=8,
 //!   `grains.fj_nal` in 1..=16, their product ≤ 64;
 //! * `minerals`: at least one and at most 255, names not empty, fractions in (0, 1] summing to
 //!   1 ± 0.001, every size, modulus, density and ratio > 0, half-range, strengths and friction
@@ -18,9 +21,10 @@
 //! * `interface`: likewise;
 //! * `scatter`: Weibull modulus > 0, normal coefficient of variation ≥ 0;
 //! * `platens`: modulus and ratio > 0, friction ≥ 0;
-//! * `engine`: damping in [0, 1), time-step safety in (0, 1], skin > 0;
+//! * `engine`: damping in [0, 1), time-step safety in (0, 1], skin in
+//!   (0, `particles.diameter_max_mm`];
 //! * `loading`: speed > 0, post-peak fraction and strain limit in (0, 1), at least one
-//!   confinement, each ≥ 0, servo α in (0, 1], history interval ≥ 1;
+//!   confinement, each ≥ 0 and all distinct, servo α in (0, 1], history interval ≥ 1;
 //! * `lab` and `paper`: strengths and moduli > 0, cohesion ≥ 0, Poisson's ratio in (−1, 0.5),
 //!   friction angle in [0, 90), `curve_csv` not empty.
 
@@ -30,6 +34,15 @@ use super::schema::{GrainSizingKind, MaterialFile, PaperSection, VesselSpec};
 
 /// Tolerance on the sum of the mineral fractions.
 pub const FRACTION_SUM_TOLERANCE: f64 = 1e-3;
+
+/// The largest modulus (GPa) any key accepts (diamond: about 1,000).
+pub const MAX_GPA: f64 = 1.0e4;
+/// The largest stress or strength (MPa) any key accepts.
+pub const MAX_MPA: f64 = 1.0e6;
+/// The largest length (mm) any key accepts (100 m).
+pub const MAX_MM: f64 = 1.0e5;
+/// The largest speed (m/s) any key accepts.
+pub const MAX_M_S: f64 = 1.0e3;
 
 /// The smallest specimen dimension in ball diameters (`particles.diameter_max_mm`).
 pub const MIN_SPECIMEN_DIAMETERS: f64 = 3.0;
@@ -42,7 +55,34 @@ enum Bound {
     None,
 }
 
+/// The largest value a key may take, from the unit in its name: [`MAX_GPA`] for `_gpa`,
+/// [`MAX_MPA`] for `_mpa`, [`MAX_MM`] for `_mm`, [`MAX_M_S`] for `_m_s`.
+fn unit_cap(key: &str) -> Option<f64> {
+    [
+        ("_gpa", MAX_GPA),
+        ("_mpa", MAX_MPA),
+        ("_mm", MAX_MM),
+        ("_m_s", MAX_M_S),
+    ]
+    .into_iter()
+    .find(|(suffix, _)| key.ends_with(suffix))
+    .map(|(_, cap)| cap)
+}
+
 fn check_range(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), Issue> {
+    check_bounds(key, v, lo, hi)?;
+    // an open upper end still gets the cap of the key's unit, so that no value overflows when
+    // converted to SI or multiplied inside the engine
+    match (hi, unit_cap(key)) {
+        (Bound::None, Some(cap)) if v > cap => Err(Issue::new(
+            key,
+            format!("expected a number ≤ {cap} (the largest this unit accepts), got {v}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn check_bounds(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), Issue> {
     let lo_ok = match lo {
         Bound::Open(a) => v > a,
         Bound::Closed(a) => v >= a,
@@ -91,6 +131,18 @@ fn angle(key: &str, v: f64) -> Result<(), Issue> {
 
 fn unit_closed(key: &str, v: f64) -> Result<(), Issue> {
     check_range(key, v, Bound::Closed(0.0), Bound::Closed(1.0))
+}
+
+/// A length that must not exceed the largest ball diameter (a wider skin or installation gap
+/// would pair up every ball with all its neighbours' neighbours).
+fn at_most_diameter(key: &str, v_mm: f64, d_max_mm: f64) -> Result<(), Issue> {
+    if v_mm <= d_max_mm {
+        return Ok(());
+    }
+    Err(Issue::new(
+        key,
+        format!("expected at most particles.diameter_max_mm = {d_max_mm}, got {v_mm}"),
+    ))
 }
 
 fn at_least_one(key: &str, v: u64) -> Result<(), Issue> {
@@ -225,6 +277,8 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
         Bound::Open(1.0),
     )?;
     non_negative("genesis.install_gap_mm", g.install_gap_mm)?;
+    at_most_diameter("genesis.install_gap_mm", g.install_gap_mm, d_max)?;
+    at_least_one("genesis.steps_per_stage", g.steps_per_stage)?;
     if let Some(e) = g.contact_emod_gpa {
         positive("genesis.contact_emod_gpa", e)?;
     }
@@ -240,7 +294,20 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
                     "missing: a grain count is required with grains.sizing = \"count\"",
                 ));
             }
-            Some(n) => at_least_one("grains.count", n)?,
+            Some(n) => {
+                let max = gbdem_specimen::grains::MAX_SEEDS as u64;
+                let minerals = f.minerals.len() as u64;
+                if !(minerals.max(1)..=max).contains(&n) {
+                    return Err(Issue::new(
+                        "grains.count",
+                        format!(
+                            "expected a whole number in {}..={max} (at least one grain per \
+                             mineral), got {n}",
+                            minerals.max(1)
+                        ),
+                    ));
+                }
+            }
         }
     }
 
@@ -298,6 +365,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
         Bound::Closed(1.0),
     )?;
     positive("engine.skin_mm", e.skin_mm)?;
+    at_most_diameter("engine.skin_mm", e.skin_mm, d_max)?;
 
     let l = &f.loading;
     positive("loading.platen_speed_m_s", l.platen_speed_m_s)?;
@@ -321,6 +389,12 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
     }
     for (n, &c) in l.confinement_mpa.iter().enumerate() {
         non_negative(&format!("loading.confinement_mpa[{n}]"), c)?;
+        if l.confinement_mpa[..n].contains(&c) {
+            return Err(Issue::new(
+                format!("loading.confinement_mpa[{n}]"),
+                format!("expected distinct confining stresses, got {c} twice"),
+            ));
+        }
     }
     check_range(
         "loading.servo_alpha",

@@ -238,7 +238,7 @@ pub fn parse_tess(
         }
         let id: u32 = p.number(n, t[0], "a face id")?;
         let nv: usize = p.number(n, t[1], "a vertex count")?;
-        if t.len() < 2 + nv {
+        if t.len() - 2 < nv {
             return Err(p.err(n, format!("expected {nv} vertex ids for face {id}")));
         }
         let mut poly = Vec::with_capacity(nv);
@@ -296,7 +296,7 @@ pub fn parse_tess(
         if std::mem::replace(&mut seen[k - 1], true) {
             return Err(p.err(n, format!("polyhedron {k} is listed twice")));
         }
-        if t.len() < 2 + nf {
+        if t.len() - 2 < nf {
             return Err(p.err(n, format!("expected {nf} face ids for polyhedron {k}")));
         }
         let mut list = Vec::with_capacity(nf);
@@ -475,6 +475,12 @@ pub(crate) mod tests {
                 good.replace(" **polyhedron", " **polyhedra"),
                 0,
                 "**polyhedron",
+            ),
+            // counts near usize::MAX must not overflow `2 + count`
+            (
+                good.replace("   1 6 -1 2", "   1 18446744073709551615 -1 2"),
+                0,
+                "face ids for polyhedron 1",
             ),
         ];
         for (text, line, expected) in cases {

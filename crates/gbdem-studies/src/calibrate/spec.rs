@@ -429,11 +429,17 @@ impl CalSpec {
             let mut distinct = confinements_mpa.clone();
             distinct.sort_by(f64::total_cmp);
             distinct.dedup();
-            if distinct.len() < 2 || confinements_mpa.iter().any(|c| !(*c >= 0.0)) {
+            if distinct.len() < 2
+                || distinct.len() < confinements_mpa.len()
+                || confinements_mpa
+                    .iter()
+                    .any(|c| !(c.is_finite() && *c >= 0.0))
+            {
                 return Err(StudyError::input(
                     o,
                     "confinement_mpa",
-                    "cohesion and friction-angle targets need at least two distinct confining stresses ≥ 0 (MPa)",
+                    "cohesion and friction-angle targets need at least two confining stresses, \
+                     all distinct, finite and ≥ 0 (MPa)",
                 ));
             }
         }

@@ -185,6 +185,14 @@ fn errors_name_the_file_and_key() {
     assert!(e.contains("parameter[0].x"), "{e}");
     let e = err("[[parameter\n");
     assert!(e.contains("TOML syntax error at line 1"), "{e}");
+    // the name becomes the default output folder, so it may not climb out of `runs/`
+    for bad in ["../../tmp/x", "/abs", ".hidden", ""] {
+        let e = err(&format!(
+            "name = {bad:?}\n[[parameter]]\nkey = \"a\"\nvalues = [1]\n"
+        ));
+        assert!(e.contains(": name: expected a name"), "{bad}: {e}");
+    }
+    parse("name = \"clay sweep, v2\"\n[[parameter]]\nkey = \"a\"\nvalues = [1]\n").unwrap();
 }
 
 #[test]
