@@ -298,6 +298,8 @@ pub fn reference_markdown() -> String {
          validates one, and `--set key.path=value` changes one key for a single command. Units are\n\
          in the key names (`_mm`, `_mpa`, `_gpa`, `_deg`, `_kg_m3`, `_m_s`); the engine converts to SI.\n\
          Unknown keys are errors. Sections and keys follow the order of the mudstone preset.\n\
+         Every number must be finite; one whose key names a unit is at most 10⁴ GPa, 10⁶ MPa,\n\
+         10⁵ mm or 10³ m/s.\n\
          \"physics.md\" is the project's physics reference, [docs/physics.md](physics.md) (formulas and the paper's open points, §15).\n\
          `gbdem keys [FILTER]` prints the same on the terminal.\n",
     );

@@ -256,7 +256,7 @@ pub struct GenesisSection {
     pub floater_growth_cap: f64,
     /// Local damping during genesis, in [0, 1); default 0.7.
     pub damping: f64,
-    /// Contacts with a gap up to this are cemented (mm); default 0.
+    /// Contacts with a gap up to this are cemented (mm), at most `particles.diameter_max_mm`; default 0.
     pub install_gap_mm: f64,
     /// Linear contact modulus during genesis (GPa); default: the volume-fraction-weighted
     /// mean of the minerals' `emod_gpa`. Fixing it keeps the packing the same while the
@@ -632,7 +632,7 @@ pub struct EngineSection {
     pub damping: f64,
     /// Time-step safety factor, in (0, 1]; default 0.8.
     pub timestep_safety: f64,
-    /// Neighbour-list skin (mm), > 0; default 0.03.
+    /// Neighbour-list skin (mm), > 0 and at most `particles.diameter_max_mm`; default 0.03.
     pub skin_mm: f64,
 }
 
@@ -672,8 +672,8 @@ pub struct LoadingSection {
     pub post_peak_fraction: f64,
     /// A test stops at this axial strain at the latest, in (0, 1); default 0.03.
     pub max_axial_strain: f64,
-    /// Confining stresses of the triaxial series (MPa), each ≥ 0, at least one; default
-    /// [1, 2, 4].
+    /// Confining stresses of the triaxial series (MPa), each ≥ 0 and all distinct, at least
+    /// one; default [1, 2, 4].
     pub confinement_mpa: Vec<f64>,
     /// Relaxation factor α of the confining servo, in (0, 1]; default 0.5.
     pub servo_alpha: f64,
