@@ -81,6 +81,12 @@ pub fn prepare_out(out: &Option<PathBuf>, default: &str) -> Result<PathBuf> {
     let dir = out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(default));
+    if dir.exists() && !dir.is_dir() {
+        return Err(input(format!(
+            "--out {}: expected a folder, but this is a file",
+            dir.display()
+        )));
+    }
     if dir.exists() {
         let non_empty = std::fs::read_dir(&dir)
             .with_context(|| format!("reading {}", dir.display()))?

@@ -123,7 +123,12 @@ fn run_case(
     let done_file = dir.join("lab_summary.json");
     if done_file.exists() {
         let text = std::fs::read_to_string(&done_file)?;
-        return Ok(serde_json::from_str(&text)?);
+        return serde_json::from_str(&text).map_err(|e| {
+            input(format!(
+                "{}: not a gbdem lab summary ({e}); delete it to run this test again",
+                done_file.display()
+            ))
+        });
     }
     let ckpt = dir.join(CHECKPOINT_FILE);
     let mut state: RunState = if ckpt.exists() {

@@ -208,6 +208,12 @@ fn bad_flags_are_rejected_without_creating_the_output_folder() {
         &["reproduce", "--seeds", "100000", "--out", o],
         &["--seeds"],
     );
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    expect_rejected(
+        &["ucs", "--quick", "--out", file.to_str().unwrap()],
+        &["expected a folder"],
+    );
     expect_rejected(
         &["ucs", "--quick", "--threads", "100000", "--out", o],
         &["--threads"],
