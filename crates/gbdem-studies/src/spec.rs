@@ -515,7 +515,7 @@ impl SweepSpec {
                 ),
             ));
         }
-        Ok(SweepSpec {
+        let spec = SweepSpec {
             name,
             material,
             set: f.set,
@@ -525,6 +525,23 @@ impl SweepSpec {
             combine: f.combine,
             parameters,
             fit,
-        })
+        };
+        // two points whose values differ only in characters that folder names replace
+        // (`"a b"` and `"a_b"`) would share a case folder and read each other's results
+        let mut folders = std::collections::BTreeMap::new();
+        for p in spec.points() {
+            if let Some(first) = folders.insert(p.folder.clone(), p.index) {
+                return Err(StudyError::input(
+                    origin,
+                    "parameter",
+                    format!(
+                        "points {first} and {} both get the case folder {:?}: give values that \
+                         differ in letters, digits or . _ = + - ,",
+                        p.index, p.folder
+                    ),
+                ));
+            }
+        }
+        Ok(spec)
     }
 }

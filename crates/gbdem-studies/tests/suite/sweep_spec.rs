@@ -192,6 +192,12 @@ fn errors_name_the_file_and_key() {
         ));
         assert!(e.contains(": name: expected a name"), "{bad}: {e}");
     }
+    // values that differ only in replaced characters would share a case folder
+    let e = err("[[parameter]]\nkey = \"a\"\nvalues = [\"x y\", \"x_y\"]\n");
+    assert!(
+        e.contains(": parameter: points 0 and 1 both get the case folder \"a=x_y\""),
+        "{e}"
+    );
     parse("name = \"clay sweep, v2\"\n[[parameter]]\nkey = \"a\"\nvalues = [1]\n").unwrap();
 }
 
