@@ -10,7 +10,7 @@
 //!
 //! Module map: [`control`] wall servos · [`math`] vectors and rotations · [`particles`] sphere arrays · [`walls`] rigid
 //! boundaries · [`materials`] linear contact properties · [`detection`] cell grid and
-//! neighbour list · [`interactions`] persistent contact state · [`models`] force laws ·
+//! neighbour list · [`interactions`] persistent contact state · [`integrity`] checks of loaded worlds · [`models`] force laws ·
 //! [`params`] step constants · [`profile`] stage timings · [`step`] the pipeline · [`world`] the state · [`energy`]
 //! bookkeeping · [`events`] crack events · [`error`] faults.
 
@@ -21,6 +21,7 @@ pub mod detection;
 pub mod energy;
 pub mod error;
 pub mod events;
+pub mod integrity;
 pub mod interactions;
 #[cfg(target_arch = "x86_64")]
 mod lanes;

@@ -73,6 +73,12 @@ impl MaterialTable {
         }
     }
 
+    /// Whether the pair table has an entry for every ordered pair of slots (always, unless the
+    /// table was read from a damaged or foreign file).
+    pub fn is_complete(&self) -> bool {
+        self.pairs.len() == self.materials.len() * self.materials.len()
+    }
+
     /// Number of material slots.
     pub fn len(&self) -> usize {
         self.materials.len()

@@ -96,6 +96,30 @@ impl AeRecorder {
         }
     }
 
+    /// Check a recorder read from a checkpoint: traces in crack order naming existing cracks,
+    /// and running traces that name existing traces and particles.
+    pub fn check_loaded(&self, particles: usize, cracks: usize) -> Result<(), String> {
+        if let Some(t) = self.traces.iter().find(|t| t.crack as usize >= cracks) {
+            return Err(format!(
+                "an AE trace belongs to crack {} of {cracks}",
+                t.crack
+            ));
+        }
+        for a in &self.active {
+            let bad_particle = a
+                .contacts
+                .iter()
+                .any(|&(p, q)| p as usize >= particles || q as usize >= particles);
+            if a.trace >= self.traces.len() || bad_particle || a.f0.len() != a.contacts.len() {
+                return Err(format!(
+                    "a running AE trace ({}) names a trace or particle that does not exist",
+                    a.trace
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Start the trace of crack `crack` between particles `p1`, `p2` (call in the step of the
     /// break, after the force pass).
     pub fn start(&mut self, world: &World, crack: u32, p1: u32, p2: u32) {

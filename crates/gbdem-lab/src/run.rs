@@ -12,6 +12,7 @@
 //! peak, and cracks during loading of at least [`FAILURE_CRACK_FRACTION`] of the bonds; a
 //! drop without them is the specimen settling), or at `max_axial_strain`.
 
+use gbdem_engine::particles::{NO_GRAIN, NO_MINERAL};
 use gbdem_engine::{LinearMaterial, Vec3, Wall, WallServo, WallShape, World};
 use gbdem_specimen::gbm::GrainMap;
 use gbdem_specimen::{Specimen, Vessel};
@@ -149,6 +150,61 @@ pub struct AxialSample {
 }
 
 impl LabRun {
+    /// Check a run read from a checkpoint before stepping it (see
+    /// [`gbdem_specimen::specimen::check_loaded_parts`]): also platen and
+    /// confining-wall indices among the walls, gauges, cracks and their source traces that
+    /// name existing particles, grains, minerals and cracks. The error text names the broken
+    /// array.
+    pub fn check_loaded(&mut self) -> Result<(), String> {
+        gbdem_specimen::specimen::check_loaded_parts(
+            &mut self.world,
+            &self.grains,
+            &self.initial_bonds,
+        )?;
+        let n = self.world.particles.len();
+        let walls = self.world.walls.len();
+        if let Some(w) = self
+            .platens
+            .iter()
+            .copied()
+            .chain(self.lateral)
+            .find(|&w| w >= walls)
+        {
+            return Err(format!("the run loads wall {w} of {walls}"));
+        }
+        let g = &self.gauges;
+        let m = g.particles.len();
+        if g.directions.len() != m || g.start.len() != m || g.rho0.len() != m {
+            return Err(format!(
+                "the strain gauges' arrays differ in length ({m} particles)"
+            ));
+        }
+        if let Some(q) = g.particles.iter().find(|&&q| q as usize >= n) {
+            return Err(format!("a strain gauge is particle {q} of {n}"));
+        }
+        let (grains, minerals) = (
+            self.grains.grain_mineral.len(),
+            self.grains.mineral_names.len(),
+        );
+        for (k, c) in self.cracks.iter().enumerate() {
+            let e = &c.event;
+            let particles_ok = (e.particle1 as usize) < n && (e.particle2 as usize) < n;
+            let grains_ok = c
+                .grains
+                .iter()
+                .all(|&x| x == NO_GRAIN || (x as usize) < grains);
+            let minerals_ok = c
+                .minerals
+                .iter()
+                .all(|&x| x == NO_MINERAL || (x as usize) < minerals);
+            if !(particles_ok && grains_ok && minerals_ok) {
+                return Err(format!(
+                    "crack {k} names a particle, grain or mineral that does not exist"
+                ));
+            }
+        }
+        self.ae.check_loaded(n, self.cracks.len())
+    }
     /// Set up `kind` on `specimen`.
     pub fn new(
         specimen: Specimen,

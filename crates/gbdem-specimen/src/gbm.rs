@@ -412,6 +412,38 @@ pub struct GrainMap {
     pub seeds: Vec<gbdem_engine::Vec3>,
 }
 
+impl GrainMap {
+    /// Check a grain map read from a file against a world of `particles` particles: one grain
+    /// per particle (or none), one mineral and one seed per grain, and a name for every
+    /// mineral. The error text names the broken array.
+    pub fn check_loaded(&self, particles: usize) -> Result<(), String> {
+        let (grains, minerals) = (self.grain_mineral.len(), self.mineral_names.len());
+        if self.particle_grain.len() != particles {
+            return Err(format!(
+                "the grain map has {} particles for {particles}",
+                self.particle_grain.len()
+            ));
+        }
+        if self.seeds.len() != grains {
+            return Err(format!(
+                "the grain map has {} seeds for {grains} grains",
+                self.seeds.len()
+            ));
+        }
+        if let Some(g) = self
+            .particle_grain
+            .iter()
+            .find(|&&g| g != gbdem_engine::particles::NO_GRAIN && g as usize >= grains)
+        {
+            return Err(format!("a particle is in grain {g} of {grains}"));
+        }
+        if let Some(m) = self.grain_mineral.iter().find(|&&m| m as usize >= minerals) {
+            return Err(format!("a grain has mineral {m} of {minerals}"));
+        }
+        Ok(())
+    }
+}
+
 /// Mean-one strength factor.
 fn scatter_factor(s: &Scatter, rng: &mut ChaCha8Rng) -> f64 {
     match *s {

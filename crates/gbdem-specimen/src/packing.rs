@@ -114,7 +114,7 @@ impl Default for PackingParams {
 pub const MAX_PARTICLES: usize = 20_000_000;
 
 impl PackingParams {
-    /// Mean particle volume (m³) of the size distribution: π/6 · E[d³].
+    /// Mean particle volume (m³) of the size distribution: π/6 · E(d³).
     pub fn mean_particle_volume(&self) -> f64 {
         let (lo, hi) = (self.diameter_min, self.diameter_max);
         let mean_d3 = if hi <= lo {

@@ -49,6 +49,42 @@ pub struct Specimen {
     pub initial_bonds: Vec<u16>,
 }
 
+/// Check the parts a specimen hands on to a lab run, read from a file: the world
+/// ([`World::check_loaded`], which also rebuilds its pair index), the grain map
+/// ([`GrainMap::check_loaded`]) and one installed-bond count per particle.
+pub fn check_loaded_parts(
+    world: &mut World,
+    grains: &GrainMap,
+    initial_bonds: &[u16],
+) -> Result<(), String> {
+    world.check_loaded().map_err(|e| e.to_string())?;
+    let n = world.particles.len();
+    grains.check_loaded(n)?;
+    if initial_bonds.len() != n {
+        return Err(format!(
+            "{} installed-bond counts for {n} particles",
+            initial_bonds.len()
+        ));
+    }
+    Ok(())
+}
+
+impl Specimen {
+    /// Check a specimen read from a file (see [`World::check_loaded`] and
+    /// [`GrainMap::check_loaded`]): also one installed-bond count per particle and the two
+    /// platens among the walls. The error text names the broken array.
+    pub fn check_loaded(&mut self) -> Result<(), String> {
+        check_loaded_parts(&mut self.world, &self.grains, &self.initial_bonds)?;
+        if self.world.walls.len() < 2 {
+            return Err(format!(
+                "{} walls: the two platens are missing",
+                self.world.walls.len()
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Make a specimen: packing genesis in `vessel`, grains and cementation with `model`, the
 /// platen material on the vessel walls, and the engine settings for the runs that follow.
 pub fn make_specimen(

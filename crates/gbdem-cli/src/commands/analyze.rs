@@ -6,7 +6,7 @@ use gbdem_analysis::stress_strain::ThresholdConfig;
 use gbdem_lab::summary::summarize;
 
 use crate::cli::AnalyzeArgs;
-use crate::commands::lab::{CHECKPOINT_FILE, RUN_KIND, RunState, model_from_text};
+use crate::commands::lab::{CHECKPOINT_FILE, RunState, load_run, model_from_text};
 use crate::commands::outputs;
 use crate::exit::input;
 
@@ -20,8 +20,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
             dir.display()
         )));
     }
-    let state: RunState =
-        gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(e.to_string()))?;
+    let state: RunState = load_run(&ckpt)?;
     if !state.run.is_done() {
         return Err(input(format!(
             "{}: the run has not finished; continue it with --resume first",

@@ -50,6 +50,32 @@ pub struct RunState {
     pub wall_seconds: f64,
 }
 
+/// Read a run checkpoint and check that its contents fit together ([`LabRun::check_loaded`]);
+/// a damaged, foreign or inconsistent file is an input error naming the file.
+pub fn load_run(file: &Path) -> Result<RunState> {
+    let mut state: RunState =
+        gbdem_io::checkpoint::load(file, RUN_KIND).map_err(|e| input(e.to_string()))?;
+    state
+        .run
+        .check_loaded()
+        .map_err(|e| inconsistent_file(file, &e))?;
+    Ok(state)
+}
+
+/// The error for a checkpoint or specimen file whose checksum holds but whose arrays do not
+/// fit together (in practice: written by a gbdem build with another data layout).
+pub fn inconsistent_file(file: &Path, problem: &str) -> anyhow::Error {
+    let producer = gbdem_io::checkpoint::read_header(file)
+        .map(|h| h.producer_version)
+        .unwrap_or_else(|_| "an unknown program".into());
+    input(format!(
+        "{}: the saved state does not fit together ({problem}); it was written by {producer}, \
+         this is {}: delete the file to start over",
+        file.display(),
+        version()
+    ))
+}
+
 /// The plan of a command, written as `run.json` so `--resume` can redo it.
 #[derive(Clone, Serialize, Deserialize)]
 struct Plan {
@@ -132,7 +158,7 @@ fn run_case(
     }
     let ckpt = dir.join(CHECKPOINT_FILE);
     let mut state: RunState = if ckpt.exists() {
-        gbdem_io::checkpoint::load(&ckpt, RUN_KIND).map_err(|e| input(format!("{e}")))?
+        load_run(&ckpt)?
     } else {
         let t = Instant::now();
         let spec: Specimen = match source {

@@ -54,7 +54,11 @@ pub fn load(path: &Path) -> Result<Specimen> {
             path.display()
         )));
     }
-    gbdem_io::checkpoint::load(&file, SPECIMEN_KIND).map_err(|e| input(format!("{e}")))
+    let mut s: Specimen =
+        gbdem_io::checkpoint::load(&file, SPECIMEN_KIND).map_err(|e| input(format!("{e}")))?;
+    s.check_loaded()
+        .map_err(|e| super::lab::inconsistent_file(&file, &e))?;
+    Ok(s)
 }
 
 /// The affine (Voigt) estimate of the specimen's moduli from its load-carrying springs in

@@ -269,6 +269,46 @@ fn a_specimen_folder_from_an_incompatible_version_is_rejected() {
     );
 }
 
+/// A specimen file whose checksum holds but whose arrays do not fit together (as one written
+/// by a build with another data layout would decode) is an input error naming the file and
+/// the broken array, before any output folder is made. (Intact specimen files run in
+/// `lab_runs.rs`.)
+#[test]
+fn a_specimen_whose_arrays_do_not_fit_together_is_rejected() {
+    let dir = temp_dir("inconsistent-spec");
+    let spec = dir.join("spec");
+    let o = run(&[
+        "specimen",
+        "--quick",
+        "--quiet",
+        "--out",
+        spec.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = spec.join("specimen.gbdem");
+    let mut s: gbdem_specimen::Specimen = gbdem_io::checkpoint::load(&file, "specimen").unwrap();
+    s.world.particles.radius.pop();
+    gbdem_io::checkpoint::save(&file, "specimen", "gbdem test", &s).unwrap();
+    let out = dir.join("out");
+    expect_rejected(
+        &[
+            "ucs",
+            "--quick",
+            "--specimen",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "specimen.gbdem: the saved state does not fit together",
+            "particle array radius has",
+            "written by gbdem test",
+        ],
+    );
+    assert!(!out.exists(), "no output folder for a rejected specimen");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn keys_lists_the_material_keys_and_rejects_an_unknown_filter() {
     let out = run(&["keys", "genesis.install"]);
