@@ -6,6 +6,7 @@ use gbdem_analysis::stress_strain::ThresholdConfig;
 use gbdem_lab::summary::summarize;
 
 use crate::cli::AnalyzeArgs;
+use crate::commands::common::lock_folder;
 use crate::commands::lab::{CHECKPOINT_FILE, RunState, load_run, model_from_text};
 use crate::commands::outputs;
 use crate::exit::input;
@@ -20,6 +21,13 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
             dir.display()
         )));
     }
+    let preset: gbdem_analysis::ae::AePreset = args.ae_preset.parse().map_err(|e| {
+        input(format!(
+            "--ae-preset: {e} (choose hazzard-young, zhao2021 or yade)"
+        ))
+    })?;
+    // the outputs are rewritten in place: not while a resumed run or another analyze works here
+    let _lock = lock_folder(dir)?;
     let state: RunState = load_run(&ckpt)?;
     if !state.run.is_done() {
         return Err(input(format!(
@@ -33,11 +41,6 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
         state.seed,
         &dir.join("material.toml"),
     )?;
-    let preset: gbdem_analysis::ae::AePreset = args.ae_preset.parse().map_err(|e| {
-        input(format!(
-            "--ae-preset: {e} (choose hazzard-young, zhao2021 or yade)"
-        ))
-    })?;
     let summary = summarize(&state.run, &ThresholdConfig::default());
     outputs::write_lab_outputs(
         dir,

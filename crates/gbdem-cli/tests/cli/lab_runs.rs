@@ -360,6 +360,31 @@ fn a_folder_in_use_is_locked() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `gbdem analyze` rewrites a run's outputs in place, so it takes the folder lock too: while
+/// another process holds it (here the test itself) analyze is an input error that names the
+/// folder, and it reads nothing.
+#[test]
+fn analyze_refuses_a_locked_folder() {
+    let dir = temp_dir("analyze-lock");
+    std::fs::create_dir_all(&dir).unwrap();
+    // not a valid checkpoint: the lock must be refused before the file is read
+    std::fs::write(dir.join("checkpoint.gbdem"), b"not yet").unwrap();
+    let lock = std::fs::File::create(dir.join(".gbdem.lock")).unwrap();
+    lock.try_lock().unwrap();
+    let o = run(&["analyze", "--quiet", dir.to_str().unwrap()]);
+    assert_rejected(&o, "another gbdem process is working in this folder");
+    drop(lock);
+    // unlocked, the same folder gets as far as reading the file
+    let o = run(&["analyze", "--quiet", dir.to_str().unwrap()]);
+    assert_rejected(&o, "checkpoint.gbdem");
+    assert!(
+        !stderr(&o).contains("another gbdem process"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `gbdem bench --flat-joints NRxNAL` times a packing whose every contact is a flat joint of that
 /// layout; a layout outside the engine's limits is an input error naming the option.
 #[test]
