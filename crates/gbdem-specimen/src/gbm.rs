@@ -575,11 +575,29 @@ pub fn check_before_genesis(
     vessel: &Vessel,
     diameter_min: f64,
 ) -> Result<(), SpecimenError> {
-    if let Some(imported) = &model.grains.imported {
-        let b = vessel.bounds();
-        imported.cells.check_covers(b.min, b.max, diameter_min)?;
+    let b = vessel.bounds();
+    match &model.grains.imported {
+        Some(imported) => imported.cells.check_covers(b.min, b.max, diameter_min)?,
+        None if model.grains.sizing == GrainSizing::CrystalSize => {
+            let minerals: Vec<MineralSpec> = model.minerals.iter().map(mineral_spec).collect();
+            crate::grains::check_crystal_seed_count(
+                GrainRegion::new(b.min, b.max).volume(),
+                &minerals,
+            )?;
+        }
+        None => {}
     }
     Ok(())
+}
+
+/// The grain generator's view of a mineral.
+fn mineral_spec(m: &MineralModel) -> MineralSpec {
+    MineralSpec::new(
+        m.name.clone(),
+        m.fraction,
+        m.crystal_size,
+        m.crystal_size_half_range,
+    )
 }
 
 /// Cut the packing in `world` (made in `vessel`) into grains and cement it with `model`.
@@ -590,18 +608,7 @@ pub fn assemble(
     seed: u64,
 ) -> Result<(GbmReport, GrainMap), SpecimenError> {
     model.validate()?;
-    let minerals: Vec<MineralSpec> = model
-        .minerals
-        .iter()
-        .map(|m| {
-            MineralSpec::new(
-                m.name.clone(),
-                m.fraction,
-                m.crystal_size,
-                m.crystal_size_half_range,
-            )
-        })
-        .collect();
+    let minerals: Vec<MineralSpec> = model.minerals.iter().map(mineral_spec).collect();
     let mut config = GrainConfig::new(minerals, model.grains.sizing);
     config.tessellation = model.grains.tessellation;
     let b = vessel.bounds();

@@ -27,6 +27,7 @@ use serde_json::Value;
 use crate::cli::{LabArgs, ModelArgs, OutArgs, SweepArgs, TriaxialArgs};
 use crate::commands::common::load_model;
 use crate::commands::lab;
+use crate::commands::specimen;
 use crate::exit::input;
 
 /// A studies error as a CLI error (input errors get exit code 2).
@@ -426,6 +427,10 @@ pub fn validate_jobs(jobs: &[Job]) -> Result<()> {
         };
         kind.check_vessel(&vessel)
             .map_err(|e| input(format!("case {}: {e} (specimen.shape)", j.label)))?;
+        // imported cells must cover the specimen; crystal sizes must give a seed count
+        // that genesis can handle
+        specimen::check(&model, kind == TestKind::Brazilian)
+            .with_context(|| format!("case {}", j.label))?;
         seen.push(&j.model.set);
     }
     Ok(())

@@ -204,6 +204,23 @@ fn bad_flags_are_rejected_without_creating_the_output_folder() {
         &["triaxial", "--quick", "--config", prism, "--out", o],
         &["triaxial test needs a cylinder", "prism", "specimen.shape"],
     );
+    // crystals far smaller than the particles would need > 10⁷ grain seeds: refused before
+    // genesis (20 × 20 × 40 mm box at 0.05 mm crystals: about 2.4·10⁸ seeds)
+    let tiny: Vec<String> = ["quartz", "feldspar", "clay", "other"]
+        .iter()
+        .flat_map(|m| {
+            [
+                "--set".to_string(),
+                format!("minerals.{m}.crystal_size_mm=0.05"),
+                "--set".to_string(),
+                format!("minerals.{m}.crystal_size_half_range_mm=0"),
+            ]
+        })
+        .collect();
+    let mut args = vec!["specimen", "--quick"];
+    args.extend(tiny.iter().map(String::as_str));
+    args.extend(["--out", o]);
+    expect_rejected(&args, &["grain seeds requested", "limit of 10000000"]);
     expect_rejected(
         &["reproduce", "--seeds", "100000", "--out", o],
         &["--seeds"],

@@ -34,7 +34,7 @@ mod seeds;
 mod stats;
 
 pub use assign::{assign_particles, assign_particles_brute_force, power_distance};
-pub use seeds::{MAX_SEEDS, MIN_DIAMETER_FRACTION, generate_seeds};
+pub use seeds::{MAX_SEEDS, MIN_DIAMETER_FRACTION, check_crystal_seed_count, generate_seeds};
 pub use stats::{GrainStats, MineralStats};
 
 use glam::DVec3;

@@ -153,6 +153,30 @@ pub fn generate_seeds(
     generate_with_plan(region, minerals, sizing, tessellation, rng).map(|(seeds, _)| seeds)
 }
 
+/// Fail fast when crystal sizes are too small for a region of `volume` (m³): even if every
+/// mineral's share were filled with its largest grains (mean + half range), the tessellation
+/// would need more than [`MAX_SEEDS`] seeds. Cheap, so callers run it before genesis.
+pub fn check_crystal_seed_count(volume: f64, minerals: &[MineralSpec]) -> Result<(), GrainError> {
+    let fractions = normalised_fractions(minerals)?;
+    let at_least: f64 = minerals
+        .iter()
+        .zip(&fractions)
+        .filter(|(_, f)| **f > 0.0)
+        .map(|(m, f)| {
+            let dmax = (m.crystal_size + m.crystal_size_half_range)
+                .max(MIN_DIAMETER_FRACTION * m.crystal_size);
+            f * volume / grain_volume(dmax)
+        })
+        .sum();
+    if at_least > MAX_SEEDS as f64 {
+        return Err(GrainError::TooManySeeds {
+            count: at_least.min(usize::MAX as f64) as usize,
+            limit: MAX_SEEDS,
+        });
+    }
+    Ok(())
+}
+
 /// [`generate_seeds`], also returning the plan for [`top_up`].
 pub(crate) fn generate_with_plan(
     region: &GrainRegion,
@@ -171,20 +195,11 @@ pub(crate) fn generate_with_plan(
     let mut counts = Vec::new();
     match sizing {
         GrainSizing::CrystalSize => {
+            check_crystal_seed_count(volume, minerals)?;
             for (mi, (m, &f)) in minerals.iter().zip(&fractions).enumerate() {
                 let share = f * volume;
                 if share <= 0.0 {
                     continue;
-                }
-                // Even all-maximal diameters would need more than MAX_SEEDS seeds.
-                let dmax = (m.crystal_size + m.crystal_size_half_range)
-                    .max(MIN_DIAMETER_FRACTION * m.crystal_size);
-                let at_least = share / grain_volume(dmax);
-                if at_least + drawn.len() as f64 > MAX_SEEDS as f64 {
-                    return Err(GrainError::TooManySeeds {
-                        count: at_least.min(usize::MAX as f64) as usize + drawn.len(),
-                        limit: MAX_SEEDS,
-                    });
                 }
                 let mut sum = 0.0;
                 let mut count = 0usize;
