@@ -391,8 +391,14 @@ impl LabRun {
 
     /// Damage index of every particle: broken bonds / bonds at installation (0 when it had none).
     pub fn damage(&self) -> Vec<f64> {
+        self.damage_at(u64::MAX)
+    }
+
+    /// Damage index of every particle counting the cracks up to and including `step`, capped
+    /// at 1.
+    pub fn damage_at(&self, step: u64) -> Vec<f64> {
         let mut broken = vec![0u32; self.initial_bonds.len()];
-        for c in &self.cracks {
+        for c in self.cracks.iter().filter(|c| c.event.step <= step) {
             broken[c.event.particle1 as usize] += 1;
             broken[c.event.particle2 as usize] += 1;
         }

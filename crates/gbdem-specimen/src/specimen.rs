@@ -45,7 +45,7 @@ pub struct Specimen {
     /// Seed it was made from.
     pub seed: u64,
     /// Number of bonds (parallel bonds + bonded joints + bonded flat-joint elements) of each
-    /// particle at installation, for the damage index.
+    /// particle at installation, for the damage index (saturates at 65 535).
     pub initial_bonds: Vec<u16>,
 }
 
@@ -112,21 +112,25 @@ pub fn make_specimen(
     };
     world.invalidate();
     let (gbm, grains) = assemble(&mut world, vessel, model, seed)?;
+    // u16 keeps old specimen files readable; a particle would need over 65 535 bonds (a
+    // diameter ratio of several hundred) to reach the cap, where the count saturates
     let mut initial_bonds = vec![0u16; world.particles.len()];
+    let mut add = |i: u32, n: u16| {
+        let c = &mut initial_bonds[i as usize];
+        *c = c.saturating_add(n);
+    };
     for b in &world.contacts.bonds {
-        initial_bonds[b.i as usize] += 1;
-        initial_bonds[b.j as usize] += 1;
+        add(b.i, 1);
+        add(b.j, 1);
     }
-    for j in &world.contacts.joints {
-        if j.installed_bonded {
-            initial_bonds[j.i as usize] += 1;
-            initial_bonds[j.j as usize] += 1;
-        }
+    for j in world.contacts.joints.iter().filter(|j| j.installed_bonded) {
+        add(j.i, 1);
+        add(j.j, 1);
     }
     // a flat joint counts its bonded elements: each one breaks as one crack
     for f in &world.contacts.flat_joints {
-        initial_bonds[f.i as usize] += f.installed_bonded;
-        initial_bonds[f.j as usize] += f.installed_bonded;
+        add(f.i, f.installed_bonded);
+        add(f.j, f.installed_bonded);
     }
     Ok(Specimen {
         world,

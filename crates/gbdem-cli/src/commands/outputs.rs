@@ -288,22 +288,7 @@ fn write_snapshots(dir: &Path, state: &RunState, s: &LabSummary) -> Result<()> {
         let step = h[k].step;
         let cracks: Vec<&gbdem_lab::CrackRecord> =
             run.cracks.iter().filter(|c| c.event.step <= step).collect();
-        let mut broken = vec![0u32; n];
-        for c in &cracks {
-            broken[c.event.particle1 as usize] += 1;
-            broken[c.event.particle2 as usize] += 1;
-        }
-        let damage: Vec<f64> = broken
-            .iter()
-            .zip(&run.initial_bonds)
-            .map(|(&b, &m)| {
-                if m == 0 {
-                    0.0
-                } else {
-                    (b as f64 / m as f64).min(1.0)
-                }
-            })
-            .collect();
+        let damage = run.damage_at(step);
         let particles = format!("{label}.vtu");
         let crack_file = format!("{label}_cracks.vtp");
         write_particles(
