@@ -9,6 +9,7 @@
 //! - [`neper`]: Neper tessellation files (`.tess` polyhedra, `.tesr` voxel grain maps) as
 //!   imported grain cells.
 //! - [`atomic`]: crash-safe file writes (temporary file, sync, rename), used by every writer here.
+//! - [`input`]: size-limited reading of the input files a user names.
 //! - [`checkpoint`]: versioned, checksummed binary container for any serde payload.
 //! - [`vtk`]: ParaView files: `.vtu` point clouds, `.vtp` discs, `.pvd` time collections.
 //! - [`table`]: CSV writing and two-column numeric CSV reading (lab curves).
@@ -23,6 +24,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod config;
 pub mod error;
+pub mod input;
 pub mod neper;
 pub mod plot;
 pub mod report;

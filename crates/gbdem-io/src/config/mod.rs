@@ -90,7 +90,7 @@ pub fn parse_table(text: &str, origin: &Path) -> Result<toml::Table, ConfigError
 }
 
 fn read(path: &Path) -> Result<String, ConfigError> {
-    std::fs::read_to_string(path)
+    crate::input::read_text(path)
         .map_err(|e| ConfigError::new(path, "", format!("cannot read the material file: {e}")))
 }
 

@@ -338,13 +338,14 @@ impl MaterialFile {
                 format!("expected three finite lengths in mm, got {offset:?}"),
             ));
         }
-        let bytes = std::fs::read(&path)
+        let bytes = crate::input::read_limited(&path, crate::input::MAX_DATA_BYTES)
             .map_err(|e| Issue::new(key, format!("cannot read {}: {e}", path.display())))?;
         // a raster's `**data *file NAME` is relative to the raster's folder
         let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let sibling = |name: &str| -> Result<Vec<u8>, String> {
             let p = folder.join(name);
-            std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))
+            crate::input::read_limited(&p, crate::input::MAX_DATA_BYTES)
+                .map_err(|e| format!("{}: {e}", p.display()))
         };
         let cells = crate::neper::parse_tessellation(
             &bytes,

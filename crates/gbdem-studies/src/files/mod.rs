@@ -22,7 +22,7 @@ use crate::spec::{MaterialRef, SweepSpec};
 
 /// Read a text file; a failure is an input error naming it.
 pub fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path)
+    gbdem_io::input::read_text(path)
         .map_err(|e| StudyError::input(path, "", format!("cannot read the file: {e}")))
 }
 
