@@ -128,9 +128,10 @@ pub struct TrendVerdict {
 }
 
 impl TrendVerdict {
-    /// Whether gbdem's direction is the paper's.
+    /// Whether gbdem's direction is the paper's, with a change larger than the scatter over
+    /// seeds (a change within the scatter does not confirm a direction).
     pub fn matches(&self) -> bool {
-        self.observed == Some(self.expected)
+        self.observed == Some(self.expected) && !self.within_scatter
     }
 
     /// Whether there were points enough (two at distinct swept values) for a slope.
@@ -147,13 +148,16 @@ impl TrendVerdict {
         }
     }
 
-    /// "matches the paper's direction", "does not match the paper's direction", or (fewer
-    /// than two points) "cannot be compared with the paper's direction".
+    /// "matches the paper's direction", "is too small to confirm the paper's direction" (the
+    /// paper's direction, but within the scatter over seeds), "does not match the paper's
+    /// direction", or (fewer than two points) "cannot be compared with the paper's direction".
     pub fn phrase(&self) -> &'static str {
         if !self.has_slope() {
             "cannot be compared with the paper's direction"
         } else if self.matches() {
             "matches the paper's direction"
+        } else if self.observed == Some(self.expected) {
+            "is too small to confirm the paper's direction"
         } else {
             "does not match the paper's direction"
         }
@@ -285,8 +289,9 @@ mod tests {
             &[0.5, 0.5, 0.5],
             Direction::Rises,
         );
-        assert!(t.matches() && t.within_scatter);
+        assert!(!t.matches() && t.within_scatter && t.observed == Some(Direction::Rises));
         assert!(t.observed_words().contains("within the scatter"));
+        assert_eq!(t.phrase(), "is too small to confirm the paper's direction");
         let one = trend(&[1.0, 2.0], &[1.0, f64::NAN], &[0.0, 0.0], Direction::Rises);
         assert_eq!((one.observed, one.points), (None, 1));
         assert_eq!(

@@ -468,7 +468,7 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
         }
     }
     let mut notes = vec![
-        "Trend rule: the direction is the sign of the least-squares slope of the per-point means, confirmed by the end points; when slope and end points disagree the trend has no clear direction and does not match; with fewer than two points it cannot be compared. A change smaller than the combined scatter over seeds of the two end points is flagged.".to_string(),
+        "Trend rule: the direction is the sign of the least-squares slope of the per-point means, confirmed by the end points; when slope and end points disagree the trend has no clear direction and does not match; with fewer than two points it cannot be compared. A change smaller than the combined scatter over seeds of the two end points (the root sum of squares of their standard deviations) is flagged and does not confirm the paper's direction even when its sign agrees.".to_string(),
         "Fits are least-squares polynomials through the per-point means (R² of the means, as for the paper's Eqs. 1–3).".to_string(),
     ];
     notes.extend(d.notes.iter().cloned());
