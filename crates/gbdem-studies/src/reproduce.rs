@@ -175,6 +175,7 @@ pub fn clay_study(points: &[Point], stats: &[PointStats], table: &Table) -> Clay
     let peak = series(stats, table, columns::UCS);
     let damage = series(stats, table, columns::DAMAGE);
     let initiation = series(stats, table, columns::INITIATION);
+    let inter_share = series(stats, table, columns::INTER);
     let fit = |s: &Series| {
         let (x, y): (Vec<f64>, Vec<f64>) = h
             .iter()
@@ -196,6 +197,7 @@ pub fn clay_study(points: &[Point], stats: &[PointStats], table: &Table) -> Clay
         peak,
         damage,
         initiation,
+        inter_share,
         methods: format!(
             "σcd per run by the first method that gives a value of: {}; σci likewise of: {} (the order the run's own figures use).",
             crate::flatten::CD_PREFERENCE.join(", "),

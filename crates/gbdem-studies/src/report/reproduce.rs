@@ -54,6 +54,8 @@ pub struct ClayStudy {
     pub damage: Series,
     /// Crack-initiation stress σci (MPa).
     pub initiation: Series,
+    /// Inter-grain share of the cracks after failure (fraction 0–1).
+    pub inter_share: Series,
     /// Quadratic fits of the three against h.
     pub fits: [Result<PolynomialFit, String>; 3],
     /// Which σcd and σci methods the columns hold (for the notes).
@@ -550,6 +552,11 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
             fixed(polynomial_eval(&eqs[1], h), 2),
             cell(&c.initiation),
             fixed(polynomial_eval(&eqs[2], h), 2),
+            pm(
+                c.inter_share.mean[i] * 100.0,
+                c.inter_share.std[i] * 100.0,
+                1,
+            ),
         ]);
     }
     b.push(table(
@@ -561,6 +568,7 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
             "paper Eq. 2 (MPa)",
             "gbdem σci (MPa)",
             "paper Eq. 3 (MPa)",
+            "gbdem inter-grain cracks (%)",
         ],
         rows,
     ));
@@ -651,6 +659,26 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
         "initiation stress σci against h: the paper's σci first falls and then rises (Eq. 3 has its minimum at h = {:.2}); {shape}.",
         -paper::EQ3_INITIATION[1] / (2.0 * paper::EQ3_INITIATION[2])
     ));
+    // where the cracks are: the sweep changes the minerals, not the grain boundaries
+    let shares: Vec<f64> = c
+        .inter_share
+        .mean
+        .iter()
+        .filter(|v| v.is_finite())
+        .map(|v| v * 100.0)
+        .collect();
+    if !shares.is_empty() {
+        let lo = shares.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = shares.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        items.push(format!(
+            "Where the cracks are: at the clay fractions with a value, {}–{} % of gbdem's cracks after failure are inter-grain, in the grain-boundary joints, whose parameters (interface.*) the sweep does not change; the remaining {}–{} % break mineral bonds, the only part of the model the clay fraction changes (the paper's share over all its cracks is {} %).",
+            fixed(lo, 1),
+            fixed(hi, 1),
+            fixed(100.0 - hi, 1),
+            fixed(100.0 - lo, 1),
+            paper::INTER_SHARE_PCT
+        ));
+    }
     let (p0, p1) = ends(&c.h, &c.peak);
     let (q0, q1) = paper::CLAY_PEAK_ENDS_MPA;
     items.push(format!(
@@ -879,6 +907,7 @@ mod tests {
                 peak: series(ucs, 0.05),
                 damage: series(ucs, 0.05),
                 initiation: series(&ci, 0.05),
+                inter_share: series(&[0.9, 0.88, 0.85, 0.83, 0.8], 0.01),
                 methods: String::new(),
                 figure: Some("fig7.png".into()),
             }),
@@ -1001,6 +1030,8 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("| 0.15 | 11.90 ± 0.05 | 11.76 |"), "{md}");
+        assert!(md.contains("| 90.0 ± 1.0 |"), "{md}");
+        assert!(md.contains("Where the cracks are: at the clay fractions with a value, 80.0–90.0 % of gbdem's cracks after failure are inter-grain, in the grain-boundary joints, whose parameters (interface.*) the sweep does not change; the remaining 10.0–20.0 % break mineral bonds"), "{md}");
         assert!(md.contains("13.02 − 9.16 h + 5.17 h²"), "{md}");
         assert!(md.contains("![Peak strength"), "{md}");
 
