@@ -671,7 +671,7 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
         let lo = shares.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = shares.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         items.push(format!(
-            "Where the cracks are: at the clay fractions with a value, {}–{} % of gbdem's cracks after failure are inter-grain, in the grain-boundary joints, whose parameters (interface.*) the sweep does not change; the remaining {}–{} % break mineral bonds, the only part of the model the clay fraction changes (the paper's share over all its cracks is {} %).",
+            "Where the cracks are: at the clay fractions with a value, {}–{} % of gbdem's cracks after failure are inter-grain, in the grain-boundary joints, whose parameters (interface.*) the sweep does not change; the remaining {}–{} % break mineral bonds, whose mix of strengths the clay fraction changes (the paper's share over all its cracks is {} %).",
             fixed(lo, 1),
             fixed(hi, 1),
             fixed(100.0 - hi, 1),
