@@ -18,10 +18,10 @@ impl World {
     /// Checked: every per-particle array has one entry per particle; the material table is
     /// complete; the pair arrays have one length, are sorted by key with i < j < particles,
     /// and each bonded, jointed or flat-jointed pair links to a record of the same two
-    /// particles; bond, joint and flat-joint records name existing particles and flat joints
-    /// hold N_r·N_α elements; wall pairs name existing particles and walls in (particle, wall)
-    /// order; applied loads name existing particles; the rebuild reference positions have one
-    /// entry per particle. Errors are [`EngineError::InvalidParameter`] naming the array.
+    /// particles; bond, joint and flat-joint records are sorted by key, name existing particles,
+    /// and flat joints hold N_r·N_α elements; wall pairs name existing particles and walls in
+    /// (particle, wall) order; pending crack events and applied loads name existing particles;
+    /// the rebuild reference positions have one entry per particle. Errors are [`EngineError::InvalidParameter`] naming the array.
     pub fn check_loaded(&mut self) -> Result<(), EngineError> {
         let bad = |m: String| Err(EngineError::InvalidParameter(m));
         let p = &self.particles;
@@ -104,6 +104,30 @@ impl World {
                 ));
             }
         }
+        // records sorted by key (a key may repeat: a broken bond and a later one on the pair);
+        // the force pass finds each chunk's records by binary search on it
+        let sorted = |what: &str, keys: &mut dyn Iterator<Item = u64>| {
+            let mut last = 0u64;
+            for (k, key) in keys.enumerate() {
+                if key < last {
+                    return bad(format!("{what} {k} is out of key order"));
+                }
+                last = key;
+            }
+            Ok(())
+        };
+        sorted(
+            "parallel bond",
+            &mut c.bonds.iter().map(|b| pair_key(b.i, b.j)),
+        )?;
+        sorted(
+            "smooth joint",
+            &mut c.joints.iter().map(|b| pair_key(b.i, b.j)),
+        )?;
+        sorted(
+            "flat joint",
+            &mut c.flat_joints.iter().map(|b| pair_key(b.i, b.j)),
+        )?;
         for k in 0..np {
             let (i, j) = (pairs.i[k], pairs.j[k]);
             particle_pair("pair", k, i, j)?;
@@ -150,6 +174,16 @@ impl World {
             if k > 0 && (w.particle[k - 1], w.wall[k - 1]) >= (q, wall) {
                 return bad(format!("wall pair {k} is out of (particle, wall) order"));
             }
+        }
+        let stray = self
+            .events
+            .iter()
+            .find(|e| e.particle1 as usize >= n || e.particle2 as usize >= n);
+        if let Some(e) = stray {
+            return bad(format!(
+                "a pending crack event joins particles {} and {} of {n}",
+                e.particle1, e.particle2
+            ));
         }
         if let Some(l) = self.loads.iter().find(|l| l.particle as usize >= n) {
             return bad(format!(
@@ -256,5 +290,7 @@ mod tests {
         assert!(e.contains("links to ParallelBond record 99"), "{e}");
         let e = err(|w| w.contacts.bonds[0].i = 5);
         assert!(e.contains("parallel bond 0 joins particles 5"), "{e}");
+        let e = err(|w| w.contacts.bonds.swap(0, 1));
+        assert!(e.contains("parallel bond 1 is out of key order"), "{e}");
     }
 }

@@ -105,6 +105,9 @@ impl AeRecorder {
                 t.crack
             ));
         }
+        if self.traces.windows(2).any(|w| w[0].crack >= w[1].crack) {
+            return Err("the AE traces are out of crack order".into());
+        }
         for a in &self.active {
             let bad_particle = a
                 .contacts

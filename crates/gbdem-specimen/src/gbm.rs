@@ -413,8 +413,8 @@ pub struct GrainMap {
 }
 
 impl GrainMap {
-    /// Check a grain map read from a file against a world of `particles` particles: one grain
-    /// per particle (or none), one mineral and one seed per grain, and a name for every
+    /// Check a grain map read from a file against a world of `particles` particles: one
+    /// existing grain per particle, one mineral and one seed per grain, and a name for every
     /// mineral. The error text names the broken array.
     pub fn check_loaded(&self, particles: usize) -> Result<(), String> {
         let (grains, minerals) = (self.grain_mineral.len(), self.mineral_names.len());
@@ -430,11 +430,8 @@ impl GrainMap {
                 self.seeds.len()
             ));
         }
-        if let Some(g) = self
-            .particle_grain
-            .iter()
-            .find(|&&g| g != gbdem_engine::particles::NO_GRAIN && g as usize >= grains)
-        {
+        // every particle of a specimen is in a grain (crack classification looks it up)
+        if let Some(g) = self.particle_grain.iter().find(|&&g| g as usize >= grains) {
             return Err(format!("a particle is in grain {g} of {grains}"));
         }
         if let Some(m) = self.grain_mineral.iter().find(|&&m| m as usize >= minerals) {

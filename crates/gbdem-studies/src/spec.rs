@@ -527,16 +527,17 @@ impl SweepSpec {
             fit,
         };
         // two points whose values differ only in characters that folder names replace
-        // (`"a b"` and `"a_b"`) would share a case folder and read each other's results
+        // (`"a b"` and `"a_b"`), or only in case (one folder on macOS and Windows), would share
+        // a case folder and read each other's results
         let mut folders = std::collections::BTreeMap::new();
         for p in spec.points() {
-            if let Some(first) = folders.insert(p.folder.clone(), p.index) {
+            if let Some(first) = folders.insert(p.folder.to_lowercase(), p.index) {
                 return Err(StudyError::input(
                     origin,
                     "parameter",
                     format!(
                         "points {first} and {} both get the case folder {:?}: give values that \
-                         differ in letters, digits or . _ = + - ,",
+                         differ in letters (not only in case), digits or . _ = + - ,",
                         p.index, p.folder
                     ),
                 ));

@@ -6,7 +6,7 @@ use gbdem_analysis::stress_strain::ThresholdConfig;
 use gbdem_lab::summary::summarize;
 
 use crate::cli::AnalyzeArgs;
-use crate::commands::common::lock_folder;
+use crate::commands::common::lock_run_folder;
 use crate::commands::lab::{CHECKPOINT_FILE, RunState, load_run, model_from_text};
 use crate::commands::outputs;
 use crate::exit::input;
@@ -26,9 +26,13 @@ pub fn run(args: &AnalyzeArgs) -> Result<()> {
             "--ae-preset: {e} (choose hazzard-young, zhao2021 or yade)"
         ))
     })?;
-    // the outputs are rewritten in place: not while a resumed run or another analyze works here
-    let _lock = lock_folder(dir)?;
-    let state: RunState = load_run(&ckpt)?;
+    // the outputs are rewritten in place: not while another analyze, a resumed run or the
+    // study that runs this case works here
+    let _lock = lock_run_folder(dir)?;
+    let state: RunState = load_run(
+        &ckpt,
+        "analyze the run with the gbdem that wrote it, or run the test again",
+    )?;
     if !state.run.is_done() {
         return Err(input(format!(
             "{}: the run has not finished; continue it with --resume first",

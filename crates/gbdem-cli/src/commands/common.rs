@@ -75,6 +75,31 @@ pub fn lock_folder(dir: &Path) -> Result<FolderLock> {
     }
 }
 
+/// How many folders above a run folder may hold the lock of the command that runs it (a sweep
+/// or reproduction locks `OUT`, and its cases live in `OUT/<part>/cases/<point>/seed<n>`).
+const LOCK_ANCESTORS: usize = 5;
+
+/// Lock a finished run folder for a command that rewrites its files (`analyze`): like
+/// [`lock_folder`], and also refused while a gbdem process holds the lock of a folder above it
+/// (a triaxial, sweep or reproduction that may still be writing this case).
+pub fn lock_run_folder(dir: &Path) -> Result<FolderLock> {
+    for above in dir.ancestors().skip(1).take(LOCK_ANCESTORS) {
+        let path = above.join(LOCK_FILE);
+        let Ok(file) = std::fs::OpenOptions::new().write(true).open(&path) else {
+            continue;
+        };
+        if let Err(std::fs::TryLockError::WouldBlock) = file.try_lock() {
+            return Err(input(format!(
+                "{}: another gbdem process is working in {}, which holds this run; wait for it \
+                 to finish (or stop it) first",
+                dir.display(),
+                above.display()
+            )));
+        }
+    }
+    lock_folder(dir)
+}
+
 /// Create the output folder: `out`, or `runs/<default>`; it must not exist or be empty (a
 /// lock file alone counts as empty).
 pub fn prepare_out(out: &Option<PathBuf>, default: &str) -> Result<PathBuf> {

@@ -51,26 +51,27 @@ pub struct RunState {
 }
 
 /// Read a run checkpoint and check that its contents fit together ([`LabRun::check_loaded`]);
-/// a damaged, foreign or inconsistent file is an input error naming the file.
-pub fn load_run(file: &Path) -> Result<RunState> {
+/// a damaged, foreign or inconsistent file is an input error naming the file and ending with
+/// `advice` (what the user can do about it).
+pub fn load_run(file: &Path, advice: &str) -> Result<RunState> {
     let mut state: RunState =
         gbdem_io::checkpoint::load(file, RUN_KIND).map_err(|e| input(e.to_string()))?;
     state
         .run
         .check_loaded()
-        .map_err(|e| inconsistent_file(file, &e))?;
+        .map_err(|e| inconsistent_file(file, &e, advice))?;
     Ok(state)
 }
 
 /// The error for a checkpoint or specimen file whose checksum holds but whose arrays do not
 /// fit together (in practice: written by a gbdem build with another data layout).
-pub fn inconsistent_file(file: &Path, problem: &str) -> anyhow::Error {
+pub fn inconsistent_file(file: &Path, problem: &str, advice: &str) -> anyhow::Error {
     let producer = gbdem_io::checkpoint::read_header(file)
         .map(|h| h.producer_version)
         .unwrap_or_else(|_| "an unknown program".into());
     input(format!(
         "{}: the saved state does not fit together ({problem}); it was written by {producer}, \
-         this is {}: delete the file to start over",
+         this is {}: {advice}",
         file.display(),
         version()
     ))
@@ -158,7 +159,11 @@ fn run_case(
     }
     let ckpt = dir.join(CHECKPOINT_FILE);
     let mut state: RunState = if ckpt.exists() {
-        load_run(&ckpt)?
+        load_run(
+            &ckpt,
+            "delete the file to run this test again from the start, or continue it with the \
+             gbdem that wrote it",
+        )?
     } else {
         let t = Instant::now();
         let spec: Specimen = match source {

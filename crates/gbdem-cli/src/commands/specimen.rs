@@ -56,8 +56,13 @@ pub fn load(path: &Path) -> Result<Specimen> {
     }
     let mut s: Specimen =
         gbdem_io::checkpoint::load(&file, SPECIMEN_KIND).map_err(|e| input(format!("{e}")))?;
-    s.check_loaded()
-        .map_err(|e| super::lab::inconsistent_file(&file, &e))?;
+    s.check_loaded().map_err(|e| {
+        super::lab::inconsistent_file(
+            &file,
+            &e,
+            "make the specimen again with `gbdem specimen`, or use the gbdem that wrote it",
+        )
+    })?;
     Ok(s)
 }
 

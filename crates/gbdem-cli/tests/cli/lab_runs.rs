@@ -361,8 +361,8 @@ fn a_folder_in_use_is_locked() {
 }
 
 /// `gbdem analyze` rewrites a run's outputs in place, so it takes the folder lock too: while
-/// another process holds it (here the test itself) analyze is an input error that names the
-/// folder, and it reads nothing.
+/// another process holds it (here the test itself), or the lock of a study folder above it,
+/// analyze is an input error that names the folder, and it reads nothing.
 #[test]
 fn analyze_refuses_a_locked_folder() {
     let dir = temp_dir("analyze-lock");
@@ -376,6 +376,22 @@ fn analyze_refuses_a_locked_folder() {
     drop(lock);
     // unlocked, the same folder gets as far as reading the file
     let o = run(&["analyze", "--quiet", dir.to_str().unwrap()]);
+    assert_rejected(&o, "checkpoint.gbdem");
+    assert!(
+        !stderr(&o).contains("another gbdem process"),
+        "{}",
+        stderr(&o)
+    );
+    // a case of a study (here two levels down) is refused while the study's folder is locked
+    let case = dir.join("cases").join("seed1");
+    std::fs::create_dir_all(&case).unwrap();
+    std::fs::write(case.join("checkpoint.gbdem"), b"not yet").unwrap();
+    let study = std::fs::File::create(dir.join(".gbdem.lock")).unwrap();
+    study.try_lock().unwrap();
+    let o = run(&["analyze", "--quiet", case.to_str().unwrap()]);
+    assert_rejected(&o, "which holds this run");
+    drop(study);
+    let o = run(&["analyze", "--quiet", case.to_str().unwrap()]);
     assert_rejected(&o, "checkpoint.gbdem");
     assert!(
         !stderr(&o).contains("another gbdem process"),

@@ -198,6 +198,8 @@ fn errors_name_the_file_and_key() {
         e.contains(": parameter: points 0 and 1 both get the case folder \"a=x_y\""),
         "{e}"
     );
+    let e = err("[[parameter]]\nkey = \"a\"\nvalues = [\"Quartz\", \"quartz\"]\n");
+    assert!(e.contains("points 0 and 1 both get the case folder"), "{e}");
     parse("name = \"clay sweep, v2\"\n[[parameter]]\nkey = \"a\"\nvalues = [1]\n").unwrap();
 }
 
