@@ -15,5 +15,5 @@ pub mod summary;
 
 pub use cracks::{CrackClass, CrackCounts, CrackPlace, CrackRecord};
 pub use error::LabError;
-pub use params::{LoadingParams, TestKind};
+pub use params::{BrazilianJaws, LoadingParams, TestKind};
 pub use run::{HistoryRow, LabRun, Phase, StopReason};

@@ -22,7 +22,7 @@ use crate::ae::AeRecorder;
 use crate::cracks::{CrackCounts, CrackRecord};
 use crate::error::LabError;
 use crate::measure::{Gauges, plane_position};
-use crate::params::{LoadingParams, TestKind};
+use crate::params::{BrazilianJaws, LoadingParams, TestKind};
 
 /// Cracks during loading, as a fraction of the bonds at its start, without which a post-peak
 /// drop is not taken for failure (0.5 %: a full-size UCS run stops at about 10 %, a
@@ -205,13 +205,33 @@ impl LabRun {
         }
         self.ae.check_loaded(n, self.cracks.len())
     }
-    /// Set up `kind` on `specimen`.
+
+    /// Set up `kind` on `specimen` (a Brazilian test between flat platens).
     pub fn new(
         specimen: Specimen,
         kind: TestKind,
         params: LoadingParams,
     ) -> Result<Self, LabError> {
+        Self::with_jaws(specimen, kind, params, BrazilianJaws::Flat)
+    }
+
+    /// Set up `kind` on `specimen`; a Brazilian test loads the disc through `jaws` (ignored by
+    /// the other tests).
+    pub fn with_jaws(
+        specimen: Specimen,
+        kind: TestKind,
+        params: LoadingParams,
+        jaws: BrazilianJaws,
+    ) -> Result<Self, LabError> {
         params.validate()?;
+        if let BrazilianJaws::Curved { radius_ratio } = jaws
+            && !(radius_ratio > 1.0 && radius_ratio.is_finite())
+        {
+            return Err(LabError::invalid(
+                "loading.brazilian_jaw_radius_ratio",
+                format!("must be a finite number > 1, got {radius_ratio}"),
+            ));
+        }
         kind.check_vessel(&specimen.vessel)?;
         let Specimen {
             mut world,
@@ -264,22 +284,49 @@ impl LabRun {
                 }
                 let p = &world.particles;
                 let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                let (mut z_lo, mut z_hi) = (f64::INFINITY, f64::NEG_INFINITY);
                 for i in 0..p.len() {
                     lo = lo.min(p.pos[i].x - p.radius[i]);
                     hi = hi.max(p.pos[i].x + p.radius[i]);
+                    z_lo = z_lo.min(p.pos[i].z - p.radius[i]);
+                    z_hi = z_hi.max(p.pos[i].z + p.radius[i]);
                 }
-                world.walls.push(platen(
-                    platen_material,
-                    "platen-x-",
-                    Vec3::new(lo, 0.0, 0.0),
-                    Vec3::X,
-                ));
-                world.walls.push(platen(
-                    platen_material,
-                    "platen-x+",
-                    Vec3::new(hi, 0.0, 0.0),
-                    -Vec3::X,
-                ));
+                match jaws {
+                    BrazilianJaws::Flat => {
+                        world.walls.push(platen(
+                            platen_material,
+                            "platen-x-",
+                            Vec3::new(lo, 0.0, 0.0),
+                            Vec3::X,
+                        ));
+                        world.walls.push(platen(
+                            platen_material,
+                            "platen-x+",
+                            Vec3::new(hi, 0.0, 0.0),
+                            -Vec3::X,
+                        ));
+                    }
+                    BrazilianJaws::Curved { radius_ratio } => {
+                        // each jaw holds the whole disc inside and touches it at one end of
+                        // the loaded diameter (x = lo, x = hi on the line y = 0)
+                        let r = radius_ratio * 0.5 * (hi - lo);
+                        let margin = z_hi - z_lo;
+                        let jaw = |name: &str, x: f64| {
+                            Wall::new(
+                                name,
+                                WallShape::Cylinder {
+                                    axis: Vec3::new(x, 0.0, 0.0),
+                                    radius: r,
+                                    z_min: z_lo - margin,
+                                    z_max: z_hi + margin,
+                                },
+                                platen_material,
+                            )
+                        };
+                        world.walls.push(jaw("jaw-x-", lo + r));
+                        world.walls.push(jaw("jaw-x+", hi - r));
+                    }
+                }
                 let n = world.walls.len();
                 platens = [n - 2, n - 1];
                 axis = Vec3::X;
@@ -328,7 +375,34 @@ impl LabRun {
 
     /// Current distance between the platens (m).
     pub fn platen_gap(&self) -> f64 {
-        plane_position(&self.world, self.platens[1]) - plane_position(&self.world, self.platens[0])
+        self.platen_contact(1) - self.platen_contact(0)
+    }
+
+    /// Where platen `k` (0 lower, 1 upper along the loading axis) meets the specimen, along
+    /// the axis (m): the plane's position, or for a curved Brazilian jaw the point of its arc on
+    /// the loaded diameter (the axis' position ∓ the jaw radius).
+    fn platen_contact(&self, k: usize) -> f64 {
+        let w = self.platens[k];
+        match self.world.walls[w].shape {
+            WallShape::Cylinder { axis, radius, .. } if self.kind == TestKind::Brazilian => {
+                let side = if k == 0 { -1.0 } else { 1.0 };
+                axis.dot(self.axis) + side * radius
+            }
+            _ => plane_position(&self.world, w),
+        }
+    }
+
+    /// Load carried by platen `w` along the loading axis (N): the sum of its contacts' normal
+    /// forces for a flat platen, the axial part of its force for a curved jaw (whose contact
+    /// normals fan out over the arc).
+    fn platen_load(&self, w: usize) -> f64 {
+        let wall = &self.world.walls[w];
+        match wall.shape {
+            WallShape::Cylinder { .. } if self.kind == TestKind::Brazilian => {
+                wall.force.dot(self.axis).abs()
+            }
+            _ => wall.normal_force_sum,
+        }
     }
 
     /// Whether the run has finished.
@@ -338,9 +412,7 @@ impl LabRun {
 
     /// Axial strain and stress now (cheap: two walls).
     pub fn axial_sample(&self) -> AxialSample {
-        let w = &self.world.walls;
-        let force =
-            0.5 * (w[self.platens[0]].normal_force_sum + w[self.platens[1]].normal_force_sum);
+        let force = 0.5 * (self.platen_load(self.platens[0]) + self.platen_load(self.platens[1]));
         match self.disc {
             Some((d, t)) => AxialSample {
                 strain: (self.gap0 - self.platen_gap()) / d,

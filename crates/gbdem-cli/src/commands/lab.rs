@@ -181,7 +181,8 @@ fn run_case(
             }
         };
         let specimen_summary = specimen::summary(&spec, model).to_string();
-        let run = LabRun::new(spec, kind, loading(model)).map_err(lab_error)?;
+        let jaws = model.config.loading.brazilian_jaws;
+        let run = LabRun::with_jaws(spec, kind, loading(model), jaws).map_err(lab_error)?;
         gbdem_io::atomic::write_atomic(dir.join("material.toml"), model.text.as_bytes())?;
         RunState {
             run,

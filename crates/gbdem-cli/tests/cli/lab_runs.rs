@@ -322,6 +322,41 @@ fn a_disc_that_did_not_split_warns() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Curved jaws (`loading.brazilian_jaws = "curved"`, ISRM radius 1.5 × the disc radius) load
+/// the quick 20 × 10 mm disc (seed 1) to a split like the flat platens do: a post-peak stop with
+/// at least 5 % of the cracks in the central fifth of the loaded diameter (12 % measured; 16 %
+/// flat), and a tensile strength within 15 % of the flat platens' (0.411 against 0.389 MPa
+/// measured: the jaws' wider contact delays the crushing under the load points).
+#[test]
+fn curved_jaws_split_the_quick_disc_like_flat_platens() {
+    let dir = temp_dir("jaws");
+    let central = |s: &serde_json::Value| {
+        let zones = s["crack_analysis"]["height_zones"].as_array().unwrap();
+        let total: u64 = zones.iter().map(|z| z["total"].as_u64().unwrap()).sum();
+        let middle = zones.iter().find(|z| z["zone"] == "middle").unwrap();
+        middle["total"].as_u64().unwrap() as f64 / total as f64
+    };
+    let mut strength = Vec::new();
+    for jaws in ["flat", "curved"] {
+        let out = dir.join(jaws);
+        let set = format!("loading.brazilian_jaws=\"{jaws}\"");
+        brazilian(&out, &["--quiet", "--set", &set]);
+        let s = json(&out.join("summary.json"));
+        assert_eq!(s["stop_reason"], "PostPeak", "{jaws}: {s}");
+        assert!(central(&s) >= 0.05, "{jaws}: central share {}", central(&s));
+        strength.push(s["tensile_strength_mpa"].as_f64().unwrap());
+    }
+    let (flat, curved) = (strength[0], strength[1]);
+    assert!(
+        (curved / flat - 1.0).abs() < 0.15,
+        "curved {curved} MPa against flat {flat} MPa"
+    );
+    // the choice is part of the run's material file, so a resume uses the same jaws
+    let text = std::fs::read_to_string(dir.join("curved").join("material.toml")).unwrap();
+    assert!(text.contains("brazilian_jaws = \"curved\""), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A run folder is locked while a gbdem process works in it: a second process resuming it is
 /// an input error (exit code 2) and leaves the run alone; once the first has finished (the
 /// lock is released with the process) the folder can be resumed again.

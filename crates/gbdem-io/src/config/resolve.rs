@@ -30,15 +30,18 @@ use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
 
 use super::error::{ConfigError, Issue};
 use super::schema::{
-    BoundaryKind, GrainSizingKind, GrainsSection, IntraBondKind, JointKinematicsKind,
-    JointNormalKind, LabSection, MaterialFile, PaperSection, ScatterKind, Shape,
-    SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind, VesselSpec,
+    BoundaryKind, BrazilianJawsKind, GrainSizingKind, GrainsSection, IntraBondKind,
+    JointKinematicsKind, JointNormalKind, LabSection, MaterialFile, PaperSection, ScatterKind,
+    Shape, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind, VesselSpec,
 };
 use crate::plot::Rgb;
 
 const MM: f64 = 1e-3;
 const MPA: f64 = 1e6;
 const GPA: f64 = 1e9;
+
+/// Curved Brazilian jaws: jaw radius over disc radius when the file does not say (ISRM).
+pub const DEFAULT_JAW_RADIUS_RATIO: f64 = 1.5;
 
 /// Engine settings of the lab tests (SI).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,6 +71,8 @@ pub struct LoadingConfig {
     pub history_interval: u64,
     /// Relaxation steps before loading.
     pub relax_steps: u64,
+    /// The Brazilian test's platens.
+    pub brazilian_jaws: gbdem_lab::BrazilianJaws,
 }
 
 /// Laboratory (or published) macro properties (SI); every value is optional.
@@ -635,6 +640,14 @@ impl MaterialFile {
             servo_alpha: l.servo_alpha,
             history_interval: l.history_interval_steps,
             relax_steps: l.relax_steps,
+            brazilian_jaws: match l.brazilian_jaws {
+                BrazilianJawsKind::Flat => gbdem_lab::BrazilianJaws::Flat,
+                BrazilianJawsKind::Curved => gbdem_lab::BrazilianJaws::Curved {
+                    radius_ratio: l
+                        .brazilian_jaw_radius_ratio
+                        .unwrap_or(DEFAULT_JAW_RADIUS_RATIO),
+                },
+            },
         };
         let lab = &self.lab;
         let lab_values = PaperSection {

@@ -657,6 +657,25 @@ pub enum SpeedAppliesTo {
     Total,
 }
 
+/// The Brazilian test's platens (`loading.brazilian_jaws`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum BrazilianJawsKind {
+    /// `"flat"`: two flat platens (PFC's usual set-up; default).
+    #[default]
+    Flat,
+    /// `"curved"`: two curved jaws of radius `brazilian_jaw_radius_ratio` × the disc radius
+    /// (ISRM suggested method).
+    Curved,
+}
+
+impl BrazilianJawsKind {
+    /// Whether this is the default, `"flat"`.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// `[loading]`: how the lab tests load the specimen.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(default, deny_unknown_fields)]
@@ -682,6 +701,15 @@ pub struct LoadingSection {
     /// Steps of relaxation with the walls at rest before loading a UCS or Brazilian test (the
     /// triaxial test confines instead); default 2000.
     pub relax_steps: u64,
+    /// `"flat"` (default) or `"curved"`: the Brazilian test's platens. Curved jaws spread the
+    /// load over an arc, so a disc that crushes under flat platens may split. Left out of the
+    /// written file at its default.
+    #[serde(skip_serializing_if = "BrazilianJawsKind::is_default")]
+    pub brazilian_jaws: BrazilianJawsKind,
+    /// Radius of the curved jaws over the disc radius, > 1 and ≤ 100; default 1.5 (ISRM). Only
+    /// with `brazilian_jaws = "curved"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub brazilian_jaw_radius_ratio: Option<f64>,
 }
 
 impl Default for LoadingSection {
@@ -695,6 +723,8 @@ impl Default for LoadingSection {
             servo_alpha: 0.5,
             history_interval_steps: 200,
             relax_steps: 2000,
+            brazilian_jaws: BrazilianJawsKind::Flat,
+            brazilian_jaw_radius_ratio: None,
         }
     }
 }

@@ -1152,3 +1152,52 @@ fn flat_jointed_material_fractions_resolve_and_are_checked() {
     error(&["grains.fj_gap_mm=-1"], "grains.fj_gap_mm");
     error(&["grains.fj_gap_mm=inf"], "grains.fj_gap_mm");
 }
+
+#[test]
+fn brazilian_jaws_default_to_flat_and_stay_out_of_the_material_text() {
+    use gbdem_lab::BrazilianJaws;
+    let f = with(&[]).unwrap();
+    // absent keys leave the written file as before the keys existed (run folders match)
+    assert!(!f.to_toml_string().unwrap().contains("brazilian_jaw"));
+    assert_eq!(
+        f.resolve().unwrap().loading.brazilian_jaws,
+        BrazilianJaws::Flat
+    );
+    let curved = with(&["loading.brazilian_jaws=\"curved\""]).unwrap();
+    assert_eq!(
+        curved.resolve().unwrap().loading.brazilian_jaws,
+        BrazilianJaws::Curved { radius_ratio: 1.5 }
+    );
+    assert!(
+        curved
+            .to_toml_string()
+            .unwrap()
+            .contains("brazilian_jaws = \"curved\"")
+    );
+    let wide = with(&[
+        "loading.brazilian_jaws=\"curved\"",
+        "loading.brazilian_jaw_radius_ratio=2.5",
+    ])
+    .unwrap();
+    assert_eq!(
+        wide.resolve().unwrap().loading.brazilian_jaws,
+        BrazilianJaws::Curved { radius_ratio: 2.5 }
+    );
+    let e = error(
+        &["loading.brazilian_jaw_radius_ratio=2"],
+        "loading.brazilian_jaw_radius_ratio",
+    );
+    assert!(e.message.contains("only used with"), "{e}");
+    let e = error(
+        &[
+            "loading.brazilian_jaws=\"curved\"",
+            "loading.brazilian_jaw_radius_ratio=1",
+        ],
+        "loading.brazilian_jaw_radius_ratio",
+    );
+    assert!(e.message.contains("in (1, 100]"), "{e}");
+    error(
+        &["loading.brazilian_jaws=\"round\""],
+        "loading.brazilian_jaws",
+    );
+}

@@ -30,7 +30,7 @@
 
 use super::error::Issue;
 use super::resolve::{parse_color, vessel_from_spec};
-use super::schema::{GrainSizingKind, MaterialFile, PaperSection, VesselSpec};
+use super::schema::{BrazilianJawsKind, GrainSizingKind, MaterialFile, PaperSection, VesselSpec};
 
 /// Tolerance on the sum of the mineral fractions.
 pub const FRACTION_SUM_TOLERANCE: f64 = 1e-3;
@@ -403,6 +403,20 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
         Bound::Closed(1.0),
     )?;
     at_least_one("loading.history_interval_steps", l.history_interval_steps)?;
+    if let Some(ratio) = l.brazilian_jaw_radius_ratio {
+        if l.brazilian_jaws != BrazilianJawsKind::Curved {
+            return Err(Issue::new(
+                "loading.brazilian_jaw_radius_ratio",
+                "only used with loading.brazilian_jaws = \"curved\"; set that too, or remove this key",
+            ));
+        }
+        check_range(
+            "loading.brazilian_jaw_radius_ratio",
+            ratio,
+            Bound::Open(1.0),
+            Bound::Closed(100.0),
+        )?;
+    }
 
     let lab = &f.lab;
     check_targets(
