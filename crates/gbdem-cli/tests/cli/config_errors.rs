@@ -294,14 +294,7 @@ fn a_specimen_folder_from_an_incompatible_version_is_rejected() {
 fn a_specimen_whose_arrays_do_not_fit_together_is_rejected() {
     let dir = temp_dir("inconsistent-spec");
     let spec = dir.join("spec");
-    let o = run(&[
-        "specimen",
-        "--quick",
-        "--quiet",
-        "--out",
-        spec.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    quick_specimen(&spec);
     let file = spec.join("specimen.gbdem");
     let mut s: gbdem_specimen::Specimen = gbdem_io::checkpoint::load(&file, "specimen").unwrap();
     s.world.particles.radius.pop();

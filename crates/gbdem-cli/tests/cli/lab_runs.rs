@@ -183,14 +183,7 @@ fn translational_joints_apply_on_start_and_resume() {
 fn elastic_moduli_do_not_depend_on_the_platen_speed() {
     let dir = temp_dir("elastic");
     let spec = dir.join("spec");
-    let o = run(&[
-        "specimen",
-        "--quick",
-        "--quiet",
-        "--out",
-        spec.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    quick_specimen(&spec);
     let strong: Vec<String> = ["quartz", "feldspar", "clay", "other"]
         .iter()
         .flat_map(|m| {

@@ -46,3 +46,15 @@ pub fn assert_rejected(out: &Output, needle: &str) {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// `gbdem specimen --quick --quiet --out OUT` (the preset's quick specimen), succeeding.
+pub fn quick_specimen(out: &Path) {
+    let o = run(&[
+        "specimen",
+        "--quick",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
