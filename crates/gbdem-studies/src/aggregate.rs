@@ -1,8 +1,8 @@
 //! Per-point statistics over seeds: mean and sample standard deviation of every column.
 //!
 //! Only finite values count (a NaN is a property the run could not determine); `n` says how
-//! many did. The standard deviation is the sample one (divisor n − 1), 0 for a single value,
-//! NaN for none. Sums run in case order, so results do not depend on how the cases were
+//! many did. The standard deviation is the sample one (divisor n − 1); with fewer than two
+//! values it is unknown (NaN), so a one-seed point shows no error bar rather than a false 0. Sums run in case order, so results do not depend on how the cases were
 //! scheduled.
 
 use crate::flatten::Table;
@@ -12,7 +12,7 @@ use crate::flatten::Table;
 pub struct Stats {
     /// Mean of the finite values (NaN if there are none).
     pub mean: f64,
-    /// Sample standard deviation (n − 1 divisor); 0 for one value, NaN for none.
+    /// Sample standard deviation (n − 1 divisor); NaN (unknown) for fewer than two values.
     pub std: f64,
     /// Number of finite values.
     pub n: usize,
@@ -38,7 +38,7 @@ pub fn mean_std(values: &[f64]) -> Stats {
     }
     let mean = finite.iter().sum::<f64>() / n as f64;
     let std = if n == 1 {
-        0.0
+        f64::NAN
     } else {
         (finite.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
     };
@@ -98,7 +98,8 @@ mod tests {
         assert!((s.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
         assert_eq!(s.n, 4);
         let one = mean_std(&[7.0, f64::NAN]);
-        assert_eq!((one.mean, one.std, one.n), (7.0, 0.0, 1));
+        assert_eq!((one.mean, one.n), (7.0, 1));
+        assert!(one.std.is_nan(), "one value has no spread to estimate");
         let none = mean_std(&[f64::NAN]);
         assert!(none.mean.is_nan() && none.std.is_nan() && none.n == 0);
     }

@@ -515,8 +515,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         for (p, s) in outcome.points.iter().zip(&outcome.stats) {
             if let Some(st) = s.get(&outcome.table, col) {
                 eprintln!(
-                    "{}: {col} {:.3} ± {:.3} (n = {})",
-                    p.folder, st.mean, st.std, st.n
+                    "{}: {col} {} (n = {})",
+                    p.folder,
+                    gbdem_studies::report::pm(st.mean, st.std, 3),
+                    st.n
                 );
             }
         }
