@@ -19,8 +19,9 @@
 //! its 8 raw bytes, so a round trip is bitwise exact (NaN payloads and `-0.0` included).
 //!
 //! The container version only describes this layout. The payload's own layout is the caller's
-//! business: put a version field in the payload type if it may change, and use the kind string
-//! (`"world-v2"`) or the producer version to explain mismatches.
+//! business: gbdem bumps the kind string (`"lab-run"` → `"lab-run-v2"`) when a payload type's
+//! serde shape changes (a test in the CLI pins the shapes), so an old file is refused with
+//! [`IoError::WrongKind`], which names the producer, instead of decoding into garbage.
 
 use std::fs::File;
 use std::io::Read;
@@ -239,6 +240,7 @@ fn decode<T: DeserializeOwned>(
             path: path.to_path_buf(),
             expected: expected_kind.to_string(),
             found: header.kind,
+            producer: header.producer_version,
         });
     }
     let have = (bytes.len() - start) as u64;
@@ -440,7 +442,7 @@ mod tests {
         assert!(matches!(e, IoError::WrongKind { .. }), "{e}");
         let msg = e.to_string();
         assert!(
-            msg.contains("\"world\"") && msg.contains("\"specimen\""),
+            msg.contains("\"world\"") && msg.contains("\"specimen\"") && msg.contains("written by"),
             "{msg}"
         );
     }

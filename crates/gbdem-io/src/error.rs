@@ -63,7 +63,9 @@ pub enum IoError {
 
     /// The checkpoint holds a different kind of payload than the caller asked for.
     #[error(
-        "{}: this checkpoint holds a \"{found}\" payload, but a \"{expected}\" payload was expected",
+        "{}: this checkpoint holds a \"{found}\" payload written by {producer}, but a \"{expected}\" \
+         payload was expected (a kind that differs only in its \"-vN\" suffix was written by a \
+         gbdem with another data layout)",
         path.display()
     )]
     WrongKind {
@@ -73,6 +75,8 @@ pub enum IoError {
         expected: String,
         /// Kind recorded in the file.
         found: String,
+        /// Producer version recorded in the file.
+        producer: String,
     },
 
     /// The checkpoint ends before its header or its payload is complete.

@@ -4,6 +4,8 @@ pub mod analyze;
 mod bench;
 mod calibrate;
 mod check;
+#[cfg(test)]
+mod checkpoint_layout;
 pub mod common;
 mod keys;
 pub mod lab;
