@@ -141,6 +141,22 @@ pub enum IntraGrainModel {
     FlatJoint,
 }
 
+/// Which contacts between two grains count as grain-boundary contacts (and get the interface
+/// model).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundariesBetween {
+    /// Every contact between two grains (default).
+    #[default]
+    Grains,
+    /// Only contacts between grains of different minerals. A contact between two grains of
+    /// the same mineral is cemented like the inside of a grain, with that mineral's bond, and
+    /// grains of one mineral joined by such bonds become one grain of the grain map (the
+    /// paper's Fig. 2e: parallel bonds between particles of the same mineral, smooth joints
+    /// between particles of different minerals).
+    Minerals,
+}
+
 fn default_layout() -> (u8, u8) {
     (1, 3)
 }
@@ -359,6 +375,9 @@ pub struct GbmModel {
     /// What cements contacts inside grains.
     #[serde(default)]
     pub intra: IntraGrainModel,
+    /// Which contacts between grains are grain-boundary contacts.
+    #[serde(default)]
+    pub boundaries_between: BoundariesBetween,
     /// Flat-joint element layout (rings N_r, sectors N_α), for every flat joint.
     #[serde(default = "default_layout")]
     pub flat_joint_layout: (u8, u8),
@@ -438,6 +457,50 @@ impl GrainMap {
             return Err(format!("a grain has mineral {m} of {minerals}"));
         }
         Ok(())
+    }
+
+    /// The map with the grains linked by `links` (pairs of grain ids, of one mineral each)
+    /// joined: each connected set of grains becomes one grain, numbered in the order of its
+    /// lowest old id, with that grain's mineral and seed. Deterministic for any order of
+    /// `links`.
+    pub fn fused(&self, links: &[(u32, u32)]) -> GrainMap {
+        let n = self.grain_mineral.len();
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        fn root(parent: &mut [u32], mut g: u32) -> u32 {
+            while parent[g as usize] != g {
+                let up = parent[parent[g as usize] as usize];
+                parent[g as usize] = up;
+                g = up;
+            }
+            g
+        }
+        for &(a, b) in links {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            // the lower id is the root, so a set's root is its lowest grain
+            let (lo, hi) = (ra.min(rb), ra.max(rb));
+            parent[hi as usize] = lo;
+        }
+        let mut new_id = vec![u32::MAX; n];
+        let (mut seeds, mut grain_mineral) = (Vec::new(), Vec::new());
+        for g in 0..n as u32 {
+            let r = root(&mut parent, g);
+            if new_id[r as usize] == u32::MAX {
+                new_id[r as usize] = seeds.len() as u32;
+                seeds.push(self.seeds[r as usize]);
+                grain_mineral.push(self.grain_mineral[r as usize]);
+            }
+            new_id[g as usize] = new_id[r as usize];
+        }
+        GrainMap {
+            particle_grain: self
+                .particle_grain
+                .iter()
+                .map(|&g| new_id[g as usize])
+                .collect(),
+            grain_mineral,
+            mineral_names: self.mineral_names.clone(),
+            seeds,
+        }
     }
 }
 
@@ -646,6 +709,7 @@ pub fn assemble(
     let radius = world.particles.radius.clone();
     let (mut intra, mut boundary) = (0usize, 0usize);
     let (mut gapped, mut slit) = (0usize, 0usize);
+    let mut fused: Vec<(u32, u32)> = Vec::new();
     let mut flat = |rng: &mut ChaCha8Rng| {
         let init = model.flat_joint_structure.draw(rng);
         match init {
@@ -662,7 +726,11 @@ pub fn assemble(
         let k = if model.scatter_stiffness { s } else { 1.0 };
         let (r1, r2) = (radius[i], radius[j]);
         let (gi, gj) = (grains[i], grains[j]);
-        if gi == gj {
+        let same_mineral = grain_mineral[gi as usize] == grain_mineral[gj as usize];
+        if gi != gj && same_mineral && model.boundaries_between == BoundariesBetween::Minerals {
+            fused.push((gi, gj));
+        }
+        if gi == gj || (same_mineral && model.boundaries_between == BoundariesBetween::Minerals) {
             intra += 1;
             let m = &model.minerals[grain_mineral[gi as usize] as usize];
             return match (model.intra, &m.flat_joint) {
@@ -709,6 +777,18 @@ pub fn assemble(
     if let Some(e) = error {
         return Err(e.into());
     }
+    let mut map = GrainMap {
+        seeds: structure.seeds.iter().map(|s| s.position).collect(),
+        particle_grain: structure.particle_grain,
+        grain_mineral: structure.grain_mineral,
+        mineral_names: structure.mineral_names,
+    };
+    if !fused.is_empty() {
+        map = map.fused(&fused);
+        for (g, &m) in world.particles.grain.iter_mut().zip(&map.particle_grain) {
+            *g = m;
+        }
+    }
     Ok((
         GbmReport {
             grains: structure.stats.clone(),
@@ -720,18 +800,35 @@ pub fn assemble(
             flat_joints_gapped: gapped,
             flat_joints_slit: slit,
         },
-        GrainMap {
-            seeds: structure.seeds.iter().map(|s| s.position).collect(),
-            particle_grain: structure.particle_grain,
-            grain_mineral: structure.grain_mineral,
-            mineral_names: structure.mineral_names,
-        },
+        map,
     ))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::gamma;
+    use super::{GrainMap, gamma};
+    use gbdem_engine::Vec3;
+
+    #[test]
+    fn fusing_joins_linked_grains_in_order_of_their_lowest_id() {
+        // grains 0..6 of minerals a, b, a, b, a, a; links 4–2, 2–0 (a chain) and 1–3
+        let seed = |x: f64| Vec3::new(x, 0.0, 0.0);
+        let map = GrainMap {
+            particle_grain: vec![5, 4, 3, 2, 1, 0, 2],
+            grain_mineral: vec![0, 1, 0, 1, 0, 0],
+            mineral_names: vec!["a".into(), "b".into()],
+            seeds: (0..6).map(|g| seed(g as f64)).collect(),
+        };
+        let f = map.fused(&[(4, 2), (2, 0), (1, 3)]);
+        // sets {0, 2, 4} → 0, {1, 3} → 1, {5} → 2
+        assert_eq!(f.grain_mineral, vec![0, 1, 0]);
+        assert_eq!(f.seeds, vec![seed(0.0), seed(1.0), seed(5.0)]);
+        assert_eq!(f.particle_grain, vec![2, 0, 1, 0, 1, 0, 0]);
+        // any order of the links, and repeated links, give the same map
+        assert_eq!(map.fused(&[(3, 1), (0, 2), (2, 4), (4, 0)]), f);
+        assert_eq!(map.fused(&[]), map);
+        f.check_loaded(7).unwrap();
+    }
 
     #[test]
     fn gamma_matches_known_values() {

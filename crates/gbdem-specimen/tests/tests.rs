@@ -3,8 +3,9 @@
 
 use gbdem_engine::LinearMaterial;
 use gbdem_specimen::gbm::{
-    BondModel, BoundaryModel, FlatJointModel, FlatJointStructure, GbmModel, GrainSettings,
-    InterfaceModel, IntraGrainModel, JointNormal, JointStiffnessRule, MineralModel, Scatter,
+    BondModel, BoundariesBetween, BoundaryModel, FlatJointModel, FlatJointStructure, GbmModel,
+    GrainSettings, InterfaceModel, IntraGrainModel, JointNormal, JointStiffnessRule, MineralModel,
+    Scatter,
 };
 use gbdem_specimen::grains::{GrainSizing, Tessellation};
 use gbdem_specimen::{EngineSettings, PackingParams, Specimen, Vessel, make_specimen};
@@ -53,6 +54,7 @@ fn model(scatter: Scatter, boundary: BoundaryModel) -> GbmModel {
             joint_kinematics: gbdem_engine::JointKinematics::ContactPoint,
         },
         intra: IntraGrainModel::ParallelBond,
+        boundaries_between: BoundariesBetween::Grains,
         flat_joint_layout: (1, 3),
         flat_joint_structure: FlatJointStructure::default(),
         grains: GrainSettings {
@@ -142,6 +144,69 @@ fn interface_bond_option_puts_parallel_bonds_on_grain_boundaries() {
         n += 1;
     }
     assert_eq!(n, s.gbm.boundary_bonds);
+}
+
+/// With boundaries only between minerals, the same packing and grains get the same bonded
+/// contacts, but a contact between two grains of one mineral carries that mineral's parallel
+/// bond instead of a smooth joint, and the grains it joins are one grain of the map: every
+/// joint joins two minerals, every bond lies inside one (fused) grain of one mineral.
+#[test]
+fn boundaries_between_minerals_bond_and_fuse_grains_of_one_mineral() {
+    let base = model(Scatter::None, BoundaryModel::SmoothJoint);
+    let by_grain = specimen(&base, 1);
+    let mut fused = specimen(
+        &GbmModel {
+            boundaries_between: BoundariesBetween::Minerals,
+            ..base
+        },
+        1,
+    );
+    let (a, b) = (&by_grain.gbm, &fused.gbm);
+    assert_eq!(
+        a.intra_bonds + a.boundary_bonds,
+        b.intra_bonds + b.boundary_bonds
+    );
+    // the joints kept are exactly the grain-grain joints between two minerals
+    let p = &by_grain.world.particles;
+    let cross: usize = by_grain
+        .world
+        .contacts
+        .joints
+        .iter()
+        .filter(|j| p.mineral[j.i as usize] != p.mineral[j.j as usize])
+        .count();
+    assert!(
+        cross > 0 && cross < a.smooth_joints,
+        "{cross} of {}",
+        a.smooth_joints
+    );
+    assert_eq!(b.smooth_joints, cross);
+    assert_eq!(b.boundary_bonds, cross);
+    assert_eq!(b.parallel_bonds, a.parallel_bonds + a.smooth_joints - cross);
+
+    let (q, map) = (&fused.world.particles, &fused.grains);
+    assert_eq!(q.grain, map.particle_grain, "world and grain map agree");
+    for j in &fused.world.contacts.joints {
+        assert_ne!(q.mineral[j.i as usize], q.mineral[j.j as usize]);
+        assert_ne!(q.grain[j.i as usize], q.grain[j.j as usize]);
+    }
+    for bond in &fused.world.contacts.bonds {
+        let (i, j) = (bond.i as usize, bond.j as usize);
+        assert_eq!(q.grain[i], q.grain[j], "a bond lies inside one fused grain");
+        let expected = if q.mineral[i] == 0 { 16e6 } else { 7e6 };
+        assert!(
+            (bond.params.ten - expected).abs() < 1e-6,
+            "the mineral's bond"
+        );
+    }
+    let before = by_grain.grains.grain_mineral.len();
+    let after = map.grain_mineral.len();
+    assert!(after < before, "{after} fused grains of {before}");
+    assert_eq!(map.seeds.len(), after);
+    for (i, &g) in map.particle_grain.iter().enumerate() {
+        assert_eq!(map.grain_mineral[g as usize], q.mineral[i]);
+    }
+    fused.check_loaded().unwrap();
 }
 
 /// Flat joints inside grains (each mineral's parameters) and on grain boundaries (the

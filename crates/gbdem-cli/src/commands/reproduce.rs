@@ -169,8 +169,11 @@ fn readings_note(file: &gbdem_io::config::MaterialFile) -> String {
     };
     let i = &file.interface;
     format!(
-        "Readings of the paper's open points (physics.md §15): grains.boundary = \"{}\", interface.sj_stiffness_rule = \"{}\", interface.joint_normal = \"{}\", interface.joint_kinematics = \"{}\". The smooth-joint kinematics decide the friction angle (docs/models/smooth_joint.md: φ 5° with \"contact-point\", 32° with \"translational\" on the quick mudstone specimen).",
+        "Readings of the paper's open points (physics.md §15): grains.boundary = \"{}\", grains.boundaries_between = \"{}\", interface.sj_stiffness_rule = \"{}\", interface.joint_normal = \"{}\", interface.joint_kinematics = \"{}\". The smooth-joint kinematics decide the friction angle (docs/models/smooth_joint.md: φ 5° with \"contact-point\", 32° with \"translational\" on the quick mudstone specimen).",
         name(serde_json::to_value(file.grains.boundary)),
+        name(serde_json::to_value(
+            file.grains.boundaries_between.unwrap_or_default(),
+        )),
         name(serde_json::to_value(i.sj_stiffness_rule)),
         name(serde_json::to_value(i.joint_normal)),
         name(serde_json::to_value(i.joint_kinematics)),

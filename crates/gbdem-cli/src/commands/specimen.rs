@@ -118,6 +118,9 @@ pub fn summary(s: &Specimen, model: &Model) -> serde_json::Value {
         "locked_in_stress_mpa": s.packing.locked_in_stress * 1e-6,
         "floaters": s.packing.floaters,
         "grains": stats.grain_count,
+        // with grains.boundaries_between = "minerals": the grains left once touching grains of
+        // one mineral are joined (the crack classes use these); otherwise the same count
+        "grains_joined": s.grains.grain_mineral.len(),
         "tessellation": match c.gbm.grains.tessellation {
             Tessellation::Laguerre => "laguerre",
             Tessellation::Voronoi => "voronoi",

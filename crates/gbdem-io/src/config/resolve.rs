@@ -21,18 +21,19 @@ use std::path::{Path, PathBuf};
 
 use gbdem_engine::{JointKinematics, LinearMaterial};
 use gbdem_specimen::gbm::{
-    BondModel, BoundaryModel, FlatJointModel, FlatJointStructure, GbmModel, GrainSettings,
-    ImportedGrains, InterfaceModel, IntraGrainModel, JointNormal, JointStiffnessRule, MineralModel,
-    Scatter,
+    BondModel, BoundariesBetween, BoundaryModel, FlatJointModel, FlatJointStructure, GbmModel,
+    GrainSettings, ImportedGrains, InterfaceModel, IntraGrainModel, JointNormal,
+    JointStiffnessRule, MineralModel, Scatter,
 };
 use gbdem_specimen::grains::{GrainSizing, Tessellation};
 use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
 
 use super::error::{ConfigError, Issue};
 use super::schema::{
-    BoundaryKind, BrazilianJawsKind, GrainSizingKind, GrainsSection, IntraBondKind,
-    JointKinematicsKind, JointNormalKind, LabSection, MaterialFile, PaperSection, ScatterKind,
-    Shape, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind, VesselSpec,
+    BoundariesBetweenKind, BoundaryKind, BrazilianJawsKind, GrainSizingKind, GrainsSection,
+    IntraBondKind, JointKinematicsKind, JointNormalKind, LabSection, MaterialFile, PaperSection,
+    ScatterKind, Shape, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind,
+    VesselSpec,
 };
 use crate::plot::Rgb;
 
@@ -602,6 +603,10 @@ impl MaterialFile {
             minerals,
             interface,
             intra,
+            boundaries_between: match self.grains.boundaries_between.unwrap_or_default() {
+                BoundariesBetweenKind::Grains => BoundariesBetween::Grains,
+                BoundariesBetweenKind::Minerals => BoundariesBetween::Minerals,
+            },
             flat_joint_layout: (
                 self.grains.fj_nr.unwrap_or(1),
                 self.grains.fj_nal.unwrap_or(3),

@@ -335,6 +335,19 @@ pub enum BoundaryKind {
     FlatJoint,
 }
 
+/// Which contacts between two grains are grain-boundary contacts (`grains.boundaries_between`
+/// key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundariesBetweenKind {
+    /// `"grains"`: every contact between two grains (default).
+    #[default]
+    Grains,
+    /// `"minerals"`: only contacts between grains of different minerals; two touching grains
+    /// of one mineral are bonded like the inside of a grain and count as one grain.
+    Minerals,
+}
+
 /// What cements contacts inside grains (`grains.bond_model` key).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -362,6 +375,14 @@ pub struct GrainsSection {
     pub tessellation: TessellationKind,
     /// `"smooth-joint"` (default), `"parallel-bond"` (ambiguity 1) or `"flat-joint"`.
     pub boundary: BoundaryKind,
+    /// Which contacts between two grains get the `boundary` model: `"grains"` (default, every
+    /// one) or `"minerals"` (only those between grains of different minerals). With
+    /// `"minerals"` a contact between two grains of the same mineral is cemented with that
+    /// mineral's bond, as inside a grain, and the grains it joins count as one grain for the
+    /// crack classes, as the paper's Fig. 2e describes (parallel bonds between particles of
+    /// the same mineral, smooth joints between different minerals).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub boundaries_between: Option<BoundariesBetweenKind>,
     /// Neper tessellation file, required with `tessellation = "file"`: polyhedral cells
     /// (`.tess`, e.g. from `neper -T`) or a voxel grain map (`.tesr`, e.g. segmented from an
     /// image); every particle takes the cell that holds its centre. A relative path is taken

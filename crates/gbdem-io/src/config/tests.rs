@@ -1110,6 +1110,33 @@ fn flat_joint_keys_resolve_with_their_defaults_and_are_checked() {
 }
 
 #[test]
+fn boundaries_between_resolves_and_stays_out_of_the_material_text_at_its_default() {
+    use gbdem_specimen::gbm::BoundariesBetween;
+    let f = with(&[]).unwrap();
+    assert!(!f.to_toml_string().unwrap().contains("boundaries_between"));
+    assert_eq!(
+        f.resolve().unwrap().gbm.boundaries_between,
+        BoundariesBetween::Grains
+    );
+    let f = with(&["grains.boundaries_between=\"minerals\""]).unwrap();
+    assert!(
+        f.to_toml_string()
+            .unwrap()
+            .contains("boundaries_between = \"minerals\"")
+    );
+    assert_eq!(
+        f.resolve().unwrap().gbm.boundaries_between,
+        BoundariesBetween::Minerals
+    );
+    let e = with(&["grains.boundaries_between=\"mineral\""]).expect_err("an unknown value");
+    let shown = e.to_string();
+    assert!(
+        shown.contains("grains.boundaries_between") && shown.contains("minerals"),
+        "{shown}"
+    );
+}
+
+#[test]
 fn flat_jointed_material_fractions_resolve_and_are_checked() {
     use gbdem_specimen::gbm::FlatJointStructure;
     // absent: every flat joint bonded

@@ -671,7 +671,7 @@ fn clay_section(c: &ClayStudy, b: &mut Vec<Block>) {
         let lo = shares.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = shares.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         items.push(format!(
-            "Where the cracks are: at the clay fractions with a value, {}–{} % of gbdem's cracks after failure are inter-grain, at the grain boundaries, whose contacts (the interface.* keys) the sweep does not change; the remaining {}–{} % break mineral bonds, whose mix of strengths the clay fraction changes (the paper's share over all its cracks is {} %).",
+            "Where the cracks are: at the clay fractions with a value, {}–{} % of gbdem's cracks after failure are inter-grain, at the grain boundaries, whose parameters (the interface.* keys) the sweep does not change; the remaining {}–{} % break mineral bonds, whose mix of strengths the clay fraction changes (the paper's share over all its cracks is {} %).",
             fixed(lo, 1),
             fixed(hi, 1),
             fixed(100.0 - hi, 1),
@@ -1031,7 +1031,7 @@ mod tests {
         );
         assert!(md.contains("| 0.15 | 11.90 ± 0.05 | 11.76 |"), "{md}");
         assert!(md.contains("| 90.0 ± 1.0 |"), "{md}");
-        assert!(md.contains("Where the cracks are: at the clay fractions with a value, 80.0–90.0 % of gbdem's cracks after failure are inter-grain, at the grain boundaries, whose contacts (the interface.* keys) the sweep does not change; the remaining 10.0–20.0 % break mineral bonds"), "{md}");
+        assert!(md.contains("Where the cracks are: at the clay fractions with a value, 80.0–90.0 % of gbdem's cracks after failure are inter-grain, at the grain boundaries, whose parameters (the interface.* keys) the sweep does not change; the remaining 10.0–20.0 % break mineral bonds"), "{md}");
         assert!(md.contains("13.02 − 9.16 h + 5.17 h²"), "{md}");
         assert!(md.contains("![Peak strength"), "{md}");
 
