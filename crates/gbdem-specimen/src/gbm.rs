@@ -726,11 +726,13 @@ pub fn assemble(
         let k = if model.scatter_stiffness { s } else { 1.0 };
         let (r1, r2) = (radius[i], radius[j]);
         let (gi, gj) = (grains[i], grains[j]);
-        let same_mineral = grain_mineral[gi as usize] == grain_mineral[gj as usize];
-        if gi != gj && same_mineral && model.boundaries_between == BoundariesBetween::Minerals {
-            fused.push((gi, gj));
-        }
-        if gi == gj || (same_mineral && model.boundaries_between == BoundariesBetween::Minerals) {
+        // with boundaries only between minerals, two grains of one mineral bond as one
+        let one_crystal = model.boundaries_between == BoundariesBetween::Minerals
+            && grain_mineral[gi as usize] == grain_mineral[gj as usize];
+        if gi == gj || one_crystal {
+            if gi != gj {
+                fused.push((gi, gj));
+            }
             intra += 1;
             let m = &model.minerals[grain_mineral[gi as usize] as usize];
             return match (model.intra, &m.flat_joint) {
