@@ -63,7 +63,7 @@ pub struct LabSummary {
     pub bonds_at_start: usize,
     /// Steps of loading.
     pub load_steps: u64,
-    /// All steps of the run (relaxation and confinement included).
+    /// All steps of the world: genesis, relaxation, confinement and loading.
     pub steps: u64,
     /// Time step at the end (s).
     pub dt: f64,
