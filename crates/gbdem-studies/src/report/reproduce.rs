@@ -93,12 +93,8 @@ pub struct ReproduceData {
     /// Labels of the runs not finished yet (empty for the final report; otherwise the report
     /// is a partial one and says so first).
     pub missing: Vec<String>,
-    /// Wall time of this invocation (s), runs finished earlier not counted.
-    pub wall_seconds: f64,
     /// Sum of the finished runs' own wall times (s), runs finished earlier included.
     pub compute_seconds: f64,
-    /// Parallel workers.
-    pub workers: usize,
     /// The distinct thread counts the finished runs ran with (ascending).
     pub threads_per_run: Vec<u64>,
     /// gbdem version.
@@ -173,12 +169,10 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
     }
     let runs = if d.missing.is_empty() {
         format!(
-            "{} lab runs, {:.1} min of compute (the sum of the runs' wall times, {} thread(s) per run); this invocation {:.1} min with {} parallel worker(s)",
+            "{} lab runs, {:.1} min of compute (the sum of the runs' wall times, {} thread(s) per run)",
             d.runs,
             d.compute_seconds / 60.0,
             threads_text(&d.threads_per_run),
-            d.wall_seconds / 60.0,
-            d.workers
         )
     } else {
         format!(
@@ -865,9 +859,7 @@ mod tests {
             seeds: vec![1, 2, 3],
             runs: 48,
             missing: vec![],
-            wall_seconds: 600.0,
             compute_seconds: 1200.0,
-            workers: 2,
             threads_per_run: vec![1, 2],
             version: "0.1.0".into(),
             table1: Some(Table1Study {
@@ -970,7 +962,7 @@ mod tests {
         let full = super::super::to_markdown(&reproduce_document(&d));
         assert!(!full.contains("Partial report"), "{full}");
         assert!(
-            full.contains("48 lab runs, 20.0 min of compute (the sum of the runs' wall times, 1 or 2 thread(s) per run); this invocation 10.0 min with 2 parallel worker(s)"),
+            full.contains("48 lab runs, 20.0 min of compute (the sum of the runs' wall times, 1 or 2 thread(s) per run); gbdem"),
             "{full}"
         );
         d.missing = vec![
@@ -992,7 +984,6 @@ mod tests {
             md.contains("45 of 48 lab runs finished (20.0 min of compute so far); gbdem"),
             "{md}"
         );
-        assert!(!md.contains("this invocation"), "{md}");
     }
 
     #[test]
