@@ -53,6 +53,17 @@ pub const GRAIN_COUNTS: [u64; 6] = [25_000, 20_000, 15_000, 10_000, 5_000, 500];
 /// UCS range over the grain-size sweep (MPa).
 pub const GRAIN_UCS_RANGE_MPA: (f64, f64) = (9.91, 10.06);
 
+/// The trend checks of a reproduction (issue-tracker acceptance of a calibrated model): the
+/// UCS falls monotonically over the clay sweep by at least this fraction of its value at the
+/// lowest clay fraction …
+pub const CLAY_MIN_FALL: f64 = 0.10;
+/// … and by more than this multiple of the seed scatter of the two ends (their standard
+/// deviations combined in quadrature).
+pub const CLAY_MIN_SCATTER_MULTIPLE: f64 = 2.0;
+/// The UCS over the grain-count sweep stays within this spread, (max − min)/mean of the point
+/// means (the paper's own spread is 1.5 %).
+pub const GRAIN_UCS_MAX_SPREAD: f64 = 0.10;
+
 /// Inter-grain share of cracks (%) at the largest crystals (500 grains) and at the smallest
 /// (25,000 grains): "as the mineral crystal size decreases … intercrystalline cracks
 /// increasing from 25.3 to 51.5 %". The paper gives only these two ends.

@@ -47,7 +47,13 @@ pub use resolve::{EngineConfig, LabTargets, LoadingConfig, ResolvedConfig, parse
 pub use schema::MaterialFile;
 
 /// Built-in presets: (name, TOML text).
-pub const PRESETS: &[(&str, &str)] = &[("mudstone", include_str!("../../presets/mudstone.toml"))];
+pub const PRESETS: &[(&str, &str)] = &[
+    ("mudstone", include_str!("../../presets/mudstone.toml")),
+    (
+        "mudstone-lab",
+        include_str!("../../presets/mudstone-lab.toml"),
+    ),
+];
 
 /// The TOML text of the built-in preset `name`, if there is one.
 pub fn preset(name: &str) -> Option<&'static str> {

@@ -144,11 +144,56 @@ fn preset_parses_validates_and_converts() {
 fn preset_lookup() {
     assert!(preset("mudstone").unwrap().contains("[minerals.quartz]"));
     assert!(preset("granite").is_none());
-    assert_eq!(preset_names(), ["mudstone"]);
+    assert_eq!(preset_names(), ["mudstone", "mudstone-lab"]);
     let e = MaterialFile::preset("granite").unwrap_err();
     assert_eq!(
         e.to_string(),
-        "<preset granite>: no built-in preset named \"granite\" (available: mudstone)"
+        "<preset granite>: no built-in preset named \"granite\" (available: mudstone, mudstone-lab)"
+    );
+}
+
+/// The calibrated preset changes contact micro-parameters and model choices only: the
+/// specimens, particle sizes, mineral fractions, crystal sizes, densities, the genesis (so the
+/// packing is the same), the loading and the lab targets are the paper's.
+#[test]
+fn the_calibrated_preset_keeps_the_papers_geometry() {
+    let paper = MaterialFile::preset("mudstone").unwrap().resolve().unwrap();
+    let lab = MaterialFile::preset("mudstone-lab")
+        .unwrap()
+        .resolve()
+        .unwrap();
+    assert_eq!(lab.name, "mudstone-lab");
+    assert_eq!(
+        (
+            lab.vessel,
+            lab.quick_vessel,
+            lab.brazilian_disc,
+            lab.quick_brazilian_disc
+        ),
+        (
+            paper.vessel,
+            paper.quick_vessel,
+            paper.brazilian_disc,
+            paper.quick_brazilian_disc
+        )
+    );
+    assert_eq!(lab.packing, paper.packing);
+    assert_eq!(lab.loading, paper.loading);
+    assert_eq!(lab.targets, paper.targets);
+    assert_eq!(lab.seed, paper.seed);
+    assert_eq!(lab.gbm.minerals.len(), paper.gbm.minerals.len());
+    for (l, p) in lab.gbm.minerals.iter().zip(&paper.gbm.minerals) {
+        assert_eq!(l.name, p.name);
+        assert_eq!(l.fraction, p.fraction);
+        assert_eq!(l.crystal_size, p.crystal_size);
+        assert_eq!(l.crystal_size_half_range, p.crystal_size_half_range);
+        assert_eq!(l.crystal_size_spread, p.crystal_size_spread);
+        assert_eq!(l.density, p.density);
+    }
+    // the model choice it was calibrated with: PFC's default joint plane, dip 0
+    assert_eq!(
+        lab.gbm.interface.joint_normal,
+        gbdem_specimen::gbm::JointNormal::Global(gbdem_engine::Vec3::new(0.0, 0.0, 1.0))
     );
 }
 

@@ -133,6 +133,50 @@ fn agree_word(g: f64, p: f64) -> &'static str {
     }
 }
 
+/// The clay check of a reproduction: the UCS means fall at every step of the sweep (sorted by
+/// clay fraction), by at least [`paper::CLAY_MIN_FALL`] of the first and by more than
+/// [`paper::CLAY_MIN_SCATTER_MULTIPLE`] times the ends' combined scatter over seeds.
+fn clay_check(h: &[f64], peak: &Series) -> String {
+    let mut pts: Vec<(f64, f64, f64)> = h
+        .iter()
+        .zip(&peak.mean)
+        .zip(&peak.std)
+        .map(|((&x, &m), &s)| (x, m, s))
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (Some(&first), Some(&last)) = (pts.first(), pts.last()) else {
+        return "Clay check: no point with a UCS.".into();
+    };
+    if pts.len() < 2 {
+        return "Clay check: fewer than two points with a UCS.".into();
+    }
+    let monotonic = pts.windows(2).all(|w| w[1].1 < w[0].1);
+    let fall = (first.1 - last.1) / first.1;
+    let sq = |s: f64| if s.is_finite() { s * s } else { 0.0 };
+    let scatter = (sq(first.2) + sq(last.2)).sqrt();
+    let multiple = (first.1 - last.1) / scatter;
+    let met =
+        monotonic && fall >= paper::CLAY_MIN_FALL && multiple > paper::CLAY_MIN_SCATTER_MULTIPLE;
+    format!(
+        "Clay check (UCS falls at every step, by at least {} % and by more than {} times the seed scatter of the ends): {} — {}, a change of {} ({} the scatter).",
+        fixed(paper::CLAY_MIN_FALL * 100.0, 0),
+        fixed(paper::CLAY_MIN_SCATTER_MULTIPLE, 0),
+        if met { "met" } else { "not met" },
+        if monotonic {
+            "falls at every step"
+        } else {
+            "does not fall at every step"
+        },
+        pct(-fall * 100.0),
+        if multiple.is_finite() {
+            format!("{}×", fixed(multiple, 1))
+        } else {
+            "no scatter to compare with".into()
+        }
+    )
+}
+
 /// The swept range a trend covers: the ends of its points with a value, or of `x` (the whole
 /// sweep) when it has no slope.
 fn ends_x(t: &super::TrendVerdict, x: &[f64]) -> (f64, f64) {
@@ -212,6 +256,7 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
             t.phrase(),
             pct(diff_pct(p1, p0))
         ));
+        verdicts.push(clay_check(&c.h, &c.peak));
     }
     if let Some(g) = &d.grains {
         let pct_series = Series {
@@ -776,6 +821,7 @@ fn grain_section(g: &GrainStudy, b: &mut Vec<Block>) {
     );
     let umean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
     let spread = (umax - umin) / umean * 100.0;
+    let max_spread = paper::GRAIN_UCS_MAX_SPREAD * 100.0;
     let (pmin, pmax) = paper::GRAIN_UCS_RANGE_MPA;
     let paper_spread = (pmax - pmin) / ((pmax + pmin) / 2.0) * 100.0;
     b.push(Block::List(vec![
@@ -802,11 +848,12 @@ fn grain_section(g: &GrainStudy, b: &mut Vec<Block>) {
             )
         } else {
             format!(
-                "UCS over the sweep: gbdem {}–{} MPa (spread {spread:.1} % of the mean); paper {pmin}–{pmax} MPa (spread {paper_spread:.1} %). gbdem's UCS {} insensitive to the grain size as the paper's is (spread within 15 %: {}).",
+                "UCS over the sweep: gbdem {}–{} MPa (spread {spread:.1} % of the mean); paper {pmin}–{pmax} MPa (spread {paper_spread:.1} %). gbdem's UCS {} insensitive to the grain size as the paper's is (spread within {} %: {}).",
                 fixed(umin, 2),
                 fixed(umax, 2),
-                if spread <= 15.0 { "is" } else { "is not" },
-                if spread <= 15.0 { "yes" } else { "no" }
+                if spread <= max_spread { "is" } else { "is not" },
+                fixed(max_spread, 0),
+                if spread <= max_spread { "yes" } else { "no" }
             )
         },
     ]));
@@ -997,6 +1044,8 @@ mod tests {
         // the share list is in the order of the paper's counts 25000 … 500: it falls as the
         // count falls, so it rises as grains get smaller
         assert!(md.contains("UCS against clay fraction (0.15–0.75): gbdem falls from 11.90 to 9.10 MPa (-23.5 %), which matches the paper's direction (paper: falls from 11.95 to 9.13 MPa, -23.6 %)"), "{md}");
+        // series(…, 0.05): scatter of the ends √2·0.05, fall 2.8 MPa = 39.6× it
+        assert!(md.contains("Clay check (UCS falls at every step, by at least 10 % and by more than 2 times the seed scatter of the ends): met — falls at every step, a change of -23.5 % (39.6× the scatter)."), "{md}");
         assert!(
             md.contains("gbdem agrees at the low end (-0.4 %) and agrees at the high end (-0.3 %)"),
             "{md}"
@@ -1036,6 +1085,10 @@ mod tests {
             md.contains(
                 "gbdem rises from 9.10 to 11.90 MPa (+30.8 %), which does not match the paper's direction"
             ),
+            "{md}"
+        );
+        assert!(
+            md.contains("): not met — does not fall at every step, a change of +30.8 %"),
             "{md}"
         );
         assert!(
