@@ -121,6 +121,12 @@ pub struct TrendVerdict {
     pub slope: f64,
     /// Whether |last − first| is below the combined scatter over seeds of the two ends.
     pub within_scatter: bool,
+    /// The combined scatter over seeds of the two ends: their standard deviations in
+    /// quadrature (NaN without two points).
+    pub scatter: f64,
+    /// Whether the means change in the same direction at every step (sorted by the swept
+    /// value; false without two points).
+    pub monotonic: bool,
     /// Points with a value (a trend needs two at distinct swept values).
     pub points: usize,
     /// Distinct swept values among them.
@@ -206,6 +212,8 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         last_x: pts.last().map_or(f64::NAN, |p| p.0),
         slope: f64::NAN,
         within_scatter: false,
+        scatter: f64::NAN,
+        monotonic: false,
         points: pts.len(),
         distinct_x,
     };
@@ -241,6 +249,9 @@ pub fn trend(x: &[f64], mean: &[f64], std: &[f64], expected: Direction) -> Trend
         last_x: l.0,
         slope,
         within_scatter: change.abs() < scatter,
+        scatter,
+        monotonic: pts.windows(2).all(|w| w[1].1 < w[0].1)
+            || pts.windows(2).all(|w| w[1].1 > w[0].1),
         points: pts.len(),
         distinct_x,
     }

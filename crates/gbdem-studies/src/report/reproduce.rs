@@ -133,37 +133,23 @@ fn agree_word(g: f64, p: f64) -> &'static str {
     }
 }
 
-/// The clay check of a reproduction: the UCS means fall at every step of the sweep (sorted by
-/// clay fraction), by at least [`paper::CLAY_MIN_FALL`] of the first and by more than
+/// The clay check of a reproduction on the UCS trend `t` against the clay fraction: the means
+/// fall at every step, by at least [`paper::CLAY_MIN_FALL`] of the first and by more than
 /// [`paper::CLAY_MIN_SCATTER_MULTIPLE`] times the ends' combined scatter over seeds.
-fn clay_check(h: &[f64], peak: &Series) -> String {
-    let mut pts: Vec<(f64, f64, f64)> = h
-        .iter()
-        .zip(&peak.mean)
-        .zip(&peak.std)
-        .map(|((&x, &m), &s)| (x, m, s))
-        .filter(|p| p.0.is_finite() && p.1.is_finite())
-        .collect();
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (Some(&first), Some(&last)) = (pts.first(), pts.last()) else {
-        return "Clay check: no point with a UCS.".into();
-    };
-    if pts.len() < 2 {
+fn clay_check(t: &super::TrendVerdict) -> String {
+    if !t.has_slope() {
         return "Clay check: fewer than two points with a UCS.".into();
     }
-    let monotonic = pts.windows(2).all(|w| w[1].1 < w[0].1);
-    let fall = (first.1 - last.1) / first.1;
-    let sq = |s: f64| if s.is_finite() { s * s } else { 0.0 };
-    let scatter = (sq(first.2) + sq(last.2)).sqrt();
-    let multiple = (first.1 - last.1) / scatter;
-    let met =
-        monotonic && fall >= paper::CLAY_MIN_FALL && multiple > paper::CLAY_MIN_SCATTER_MULTIPLE;
+    let falls = t.monotonic && t.observed == Some(Direction::Falls);
+    let fall = (t.first - t.last) / t.first;
+    let multiple = (t.first - t.last) / t.scatter;
+    let met = falls && fall >= paper::CLAY_MIN_FALL && multiple > paper::CLAY_MIN_SCATTER_MULTIPLE;
     format!(
         "Clay check (UCS falls at every step, by at least {} % and by more than {} times the seed scatter of the ends): {} — {}, a change of {} ({} the scatter).",
         fixed(paper::CLAY_MIN_FALL * 100.0, 0),
         fixed(paper::CLAY_MIN_SCATTER_MULTIPLE, 0),
         if met { "met" } else { "not met" },
-        if monotonic {
+        if falls {
             "falls at every step"
         } else {
             "does not fall at every step"
@@ -256,7 +242,7 @@ pub fn reproduce_document(d: &ReproduceData) -> Document {
             t.phrase(),
             pct(diff_pct(p1, p0))
         ));
-        verdicts.push(clay_check(&c.h, &c.peak));
+        verdicts.push(clay_check(&t));
     }
     if let Some(g) = &d.grains {
         let pct_series = Series {
