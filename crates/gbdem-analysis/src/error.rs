@@ -77,6 +77,14 @@ pub enum AnalysisError {
     /// Any other invalid input, with an explanation.
     #[error("invalid input: {0}")]
     InvalidInput(String),
+    /// A step of the run analysis ([`crate::run_analysis::analyze_run`]) rejected its input.
+    #[error("{step}: {source}")]
+    Run {
+        /// The step that failed.
+        step: RunStep,
+        /// Its error.
+        source: Box<AnalysisError>,
+    },
 }
 
 /// Result alias used throughout the crate.
@@ -110,6 +118,28 @@ pub(crate) fn check_range(
             name,
             value,
             reason,
+        })
+    }
+}
+
+/// A step of the run analysis ([`crate::run_analysis::analyze_run`]), named in
+/// [`AnalysisError::Run`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RunStep {
+    /// The AE catalogue.
+    AeCatalogue,
+    /// The orientation distribution of the crack normals.
+    Orientations,
+    /// The class counts of the height zones.
+    HeightZones,
+}
+
+impl std::fmt::Display for RunStep {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            RunStep::AeCatalogue => "AE analysis failed",
+            RunStep::Orientations => "orientation distribution failed",
+            RunStep::HeightZones => "height zones failed",
         })
     }
 }

@@ -22,6 +22,10 @@
 //!   Hudson source types and the b-value (§12).
 //! * [`crack_stats`]: crack classes, height zones and the orientation distribution (§9).
 //! * [`elastic`]: the affine (Voigt) upper estimate of a contact network's moduli.
+//! * [`run_analysis`]: the crack and AE analysis of one lab run as one function,
+//!   [`run_analysis::analyze_run`], from plain history rows and crack records to the AE
+//!   catalogue, the history AE columns, the orientation distribution, the height zones and
+//!   the summary that `summary.json` is written from.
 //! * [`error`]: the error type.
 
 pub mod ae;
@@ -31,6 +35,8 @@ pub mod elastic;
 pub mod error;
 pub mod fit;
 pub mod moment_tensor;
+pub mod run_analysis;
+pub mod stats;
 pub mod stress_strain;
 
 pub use bvalue::{

@@ -50,6 +50,49 @@ pub enum Command {
     Calibrate(CalibrateArgs),
     /// The seed paper's study end to end (Table 1, clay and grain-size sweeps) and its report.
     Reproduce(ReproduceArgs),
+    /// One case of a study folder (`sweep` or `reproduce`): run it on its own, e.g. as one task
+    /// of a batch array.
+    #[command(subcommand)]
+    Case(CaseCommand),
+    /// The state of a study folder's cases.
+    #[command(subcommand)]
+    Study(StudyCommand),
+}
+
+/// `gbdem case …`.
+#[derive(Debug, Subcommand)]
+pub enum CaseCommand {
+    /// Run (or resume, or read back) case N of the study folder's case list (`cases.json`),
+    /// locking only that case's folder.
+    Run(CaseRunArgs),
+}
+
+/// Options of `gbdem case run`.
+#[derive(Debug, Args)]
+pub struct CaseRunArgs {
+    /// The study folder (made by `gbdem sweep` or `gbdem reproduce`, with or without `--plan`).
+    pub study_dir: PathBuf,
+    /// The case's index in the case list, from 0.
+    #[arg(long)]
+    pub index: usize,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `gbdem study …`.
+#[derive(Debug, Subcommand)]
+pub enum StudyCommand {
+    /// How many of a study folder's cases are finished, started, failed or not started, and
+    /// which (reads the files only; safe while the study runs).
+    Status(StudyStatusArgs),
+}
+
+/// Options of `gbdem study status`.
+#[derive(Debug, Args)]
+pub struct StudyStatusArgs {
+    /// The study folder.
+    pub study_dir: PathBuf,
 }
 
 /// Options of `gbdem sweep`.
@@ -64,6 +107,10 @@ pub struct SweepArgs {
     /// are identical for any value; more threads per case finish each case sooner.
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
+    /// Make the folder and its case list (`cases.json`) and run nothing; run the cases with
+    /// `gbdem case run`, then this command again for the tables.
+    #[arg(long)]
+    pub plan: bool,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
@@ -137,6 +184,10 @@ pub struct ReproduceArgs {
     /// figures under `figures/partial/`, and it names the missing runs.
     #[arg(long)]
     pub report_only: bool,
+    /// Make the folder, its marker and its case list (`cases.json`) and run nothing (a partial
+    /// report lists every run as missing); run the cases with `gbdem case run`.
+    #[arg(long, conflicts_with = "report_only")]
+    pub plan: bool,
     /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
     /// are identical for any value; more threads per case finish each case sooner.
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]

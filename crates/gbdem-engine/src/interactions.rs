@@ -26,10 +26,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::chunks::PAIR_CHUNK;
 use crate::math::Vec3;
-use crate::models::flat_joint::{FlatJointParams, FlatJointState};
-use crate::models::parallel_bond::{BondParams, BondState, BondStatus};
-use crate::models::smooth_joint::{JointParams, JointState};
+pub use crate::models::flat_joint::FlatJoint;
+use crate::models::parallel_bond::BondStatus;
+pub use crate::models::parallel_bond::ParallelBond;
+pub use crate::models::smooth_joint::SmoothJoint;
 
 /// Link value meaning "no bond or joint".
 pub const NO_LINK: u32 = u32::MAX;
@@ -48,52 +50,25 @@ pub enum PairModel {
     FlatJoint = 3,
 }
 
-/// A parallel bond record.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ParallelBond {
-    /// Lower particle index.
-    pub i: u32,
-    /// Higher particle index.
-    pub j: u32,
-    /// Fixed properties.
-    pub params: BondParams,
-    /// Forces and moments.
-    pub state: BondState,
-    /// Intact or broken.
-    pub status: BondStatus,
-}
+impl PairModel {
+    /// Every tag.
+    pub const ALL: [PairModel; 4] = [
+        PairModel::Linear,
+        PairModel::ParallelBond,
+        PairModel::SmoothJoint,
+        PairModel::FlatJoint,
+    ];
 
-/// A smooth-joint record.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SmoothJoint {
-    /// Lower particle index.
-    pub i: u32,
-    /// Higher particle index.
-    pub j: u32,
-    /// Fixed properties.
-    pub params: JointParams,
-    /// Normal, forces, bonded flag.
-    pub state: JointState,
-    /// Whether the joint was bonded when installed (for damage ratios).
-    pub installed_bonded: bool,
-}
-
-/// A flat-joint record.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FlatJoint {
-    /// Lower particle index.
-    pub i: u32,
-    /// Higher particle index.
-    pub j: u32,
-    /// Fixed properties.
-    pub params: FlatJointParams,
-    /// Gaps, bend rotation and elements.
-    pub state: FlatJointState,
-    /// Elements bonded at installation (for damage ratios).
-    pub installed_bonded: u16,
-    /// Set once every element is unbonded and the faces have separated: the pair went back to
-    /// a linear contact and the record is kept only for the crack statistics.
-    pub retired: bool,
+    /// The name of the registered contact model ([`crate::models::registry`]) whose
+    /// `pair_step` the pair pass calls for a pair with this tag.
+    pub fn model_name(self) -> &'static str {
+        match self {
+            PairModel::Linear => "linear",
+            PairModel::ParallelBond => "parallel_bond",
+            PairModel::SmoothJoint => "smooth_joint",
+            PairModel::FlatJoint => "flat_joint",
+        }
+    }
 }
 
 /// Ball–ball neighbour pairs (structure-of-arrays).
@@ -342,7 +317,7 @@ impl Interactions {
         let mut acc = 0u32;
         for p in 0..n {
             acc += row_start[p + 1] - row_start[p];
-            if acc >= crate::step::PAIR_CHUNK as u32 && p + 1 < n {
+            if acc >= PAIR_CHUNK as u32 && p + 1 < n {
                 chunk_rows.push(p as u32 + 1);
                 acc = 0;
             }

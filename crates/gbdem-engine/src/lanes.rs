@@ -1,4 +1,4 @@
-//! Four-lane f64 arithmetic for the batched contact kernel ([`crate::batch`]), on AVX.
+//! Four-lane f64 arithmetic for the batched contact kernel (`step/batch.rs`), on AVX.
 //!
 //! [`F4`] holds one f64 per lane (an AVX register), [`V4`] one [`crate::Vec3`] per lane (three
 //! [`F4`]s), [`M4`] one flag per lane (a compare mask). Every operation is the lane-wise IEEE

@@ -5,17 +5,24 @@
 //!
 //! * SI units everywhere (m, kg, s, N, Pa).
 //! * No printing and no file I/O: the engine emits [`CrackEvent`]s and exposes its state; the
-//!   I/O crate serialises a [`World`] as a checkpoint.
+//!   run layer saves a [`World`] in a checkpoint (gbdem-output's container).
 //! * Results are bitwise identical for any rayon thread count (see `ARCHITECTURE.md`).
 //!
-//! Module map: [`control`] wall servos · [`math`] vectors and rotations · [`particles`] sphere arrays · [`walls`] rigid
-//! boundaries · [`materials`] linear contact properties · [`detection`] cell grid and
-//! neighbour list · [`interactions`] persistent contact state · [`integrity`] checks of loaded worlds · [`models`] force laws ·
-//! [`params`] step constants · [`profile`] stage timings · [`step`] the pipeline · [`world`] the state · [`energy`]
-//! bookkeeping · [`events`] crack events · [`error`] faults.
+//! Module map:
+//!
+//! * state: [`world`] the [`World`] · [`particles`] sphere arrays · [`walls`] rigid boundaries
+//!   · [`interactions`] persistent contact state · [`materials`] linear contact properties ·
+//!   [`params`] step constants · [`energy`] bookkeeping · [`events`] crack events;
+//! * the step: [`step`] the pipeline, one module per stage (`step/timestep.rs`, `motion.rs`,
+//!   `rebuild.rs`, `pair_pass.rs`, `wall_pass.rs`, `gather.rs`; contact kinematics in
+//!   `kinematics.rs`, the four-pair linear kernel in `batch.rs` over the AVX2 lanes of
+//!   `lanes.rs`) · `chunks.rs` the work-item size of every parallel loop · [`detection`] cell
+//!   grid and neighbour list · [`control`] wall servos · [`profile`] stage timings;
+//! * contact models: [`models`], one folder per model (params, state, law, crack event, pair
+//!   entry point) and [`models::registry`], the list of registered models;
+//! * [`integrity`] checks of loaded worlds · [`math`] vectors and rotations · [`error`] faults.
 
-#[cfg(target_arch = "x86_64")]
-mod batch;
+mod chunks;
 pub mod control;
 pub mod detection;
 pub mod energy;

@@ -9,6 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::chunks::PAIR_CHUNK;
 use crate::energy::{EnergyLedger, EnergyState};
 use crate::error::EngineError;
 use crate::events::CrackEvent;
@@ -25,7 +26,6 @@ use crate::models::parallel_bond::{self, BondParams, BondState, BondStatus};
 use crate::models::smooth_joint::{self, JointParams, JointState};
 use crate::params::{StepParams, TimeStepMode};
 use crate::particles::{FLAG_FIXED_VELOCITY, ParticleSet};
-use crate::step::PAIR_CHUNK;
 use crate::walls::Wall;
 
 /// A force and torque applied to one particle every step (N, N·m), e.g. in tests or for

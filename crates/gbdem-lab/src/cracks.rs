@@ -5,6 +5,9 @@ use gbdem_engine::{BondKind, BreakMode, CrackEvent};
 use gbdem_specimen::gbm::GrainMap;
 use serde::{Deserialize, Serialize};
 
+/// The paper's four crack classes (one definition: the analysis crate's).
+pub use gbdem_analysis::crack_stats::CrackClass;
+
 /// Where a crack formed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum CrackPlace {
@@ -72,19 +75,6 @@ impl CrackRecord {
             (CrackPlace::Inter, BreakMode::Shear) => CrackClass::InterShear,
         }
     }
-}
-
-/// The four crack classes of the paper.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum CrackClass {
-    /// Intra-grain tensile (ITC).
-    IntraTensile,
-    /// Intra-grain shear (ISC).
-    IntraShear,
-    /// Grain-boundary tensile (GBTC).
-    InterTensile,
-    /// Grain-boundary shear (GBSC).
-    InterShear,
 }
 
 /// Running crack counts.

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use gbdem_engine::Vec3;
+pub use gbdem_specimen::BrazilianJaws;
 use gbdem_specimen::Vessel;
 
 use crate::error::LabError;
@@ -107,25 +108,6 @@ pub struct LoadingParams {
     pub gauge_band: f64,
     /// Largest number of steps of the confinement phase (triaxial).
     pub max_confine_steps: u64,
-}
-
-/// The loading platens of the Brazilian test.
-///
-/// Not part of [`LoadingParams`] (and so not of checkpoints): the choice only shapes the walls
-/// that [`crate::LabRun::with_jaws`] makes, and the run reads it back from their shape.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub enum BrazilianJaws {
-    /// Two flat platens normal to the loading axis (PFC's usual set-up; default).
-    #[default]
-    Flat,
-    /// Two curved jaws (ISRM suggested method): concave cylinders of radius `radius_ratio` ×
-    /// the disc radius, coaxial with the disc's thickness direction, each touching the disc at
-    /// one end of the loaded diameter. ISRM uses 1.5, which spreads the load over an arc of
-    /// about 10° at failure.
-    Curved {
-        /// Jaw radius over disc radius, > 1.
-        radius_ratio: f64,
-    },
 }
 
 impl Default for LoadingParams {

@@ -13,9 +13,9 @@
 //!   per-contact factor with mean 1 (Weibull or normal), drawn from the world's RNG in pair
 //!   order, so it is reproducible and independent of the thread count.
 
-use gbdem_engine::models::flat_joint::{FlatJointInit, FlatJointParams};
-use gbdem_engine::models::parallel_bond::BondParams;
-use gbdem_engine::models::smooth_joint::JointParams;
+use gbdem_engine::models::flat_joint::FlatJointInit;
+pub use gbdem_engine::models::smooth_joint::JointStiffnessRule;
+use gbdem_engine::models::smooth_joint::{JointModel, JointParams};
 use gbdem_engine::{BondSpec, LinearMaterial, MaterialTable, Vec3, World};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -29,105 +29,8 @@ use crate::grains::{
 };
 use crate::vessel::Vessel;
 
-/// Parallel-bond parameters in PFC 5+ form (SI).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BondModel {
-    /// Bond modulus Ē* (Pa); k̄n = Ē*/(R1 + R2).
-    pub emod: f64,
-    /// Bond stiffness ratio κ̄*.
-    pub kratio: f64,
-    /// Radius multiplier λ̄.
-    pub rmul: f64,
-    /// Moment-contribution factor β̄.
-    pub mcf: f64,
-    /// Tensile strength σ̄c (Pa).
-    pub ten: f64,
-    /// Cohesion c̄ (Pa).
-    pub coh: f64,
-    /// Friction angle φ̄ (degrees).
-    pub fa_deg: f64,
-}
-
-impl BondModel {
-    /// Bond parameters for particles of radii r1, r2 (m), with strength factor `s` and
-    /// stiffness factor `k`.
-    pub fn params(&self, r1: f64, r2: f64, s: f64, k: f64) -> BondParams {
-        let mut p = BondParams::from_deformability(
-            self.emod,
-            self.kratio,
-            self.rmul,
-            r1,
-            r2,
-            self.ten,
-            self.coh,
-            self.fa_deg,
-            self.mcf,
-        );
-        p.ten *= s;
-        p.coh *= s;
-        p.kn *= k;
-        p.ks *= k;
-        p
-    }
-}
-
-/// Flat-joint parameters in PFC form (SI), for intra-grain flat joints.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FlatJointModel {
-    /// Effective modulus E* (Pa); kn = E*/(R1 + R2).
-    pub emod: f64,
-    /// Stiffness ratio κ* = kn/ks.
-    pub kratio: f64,
-    /// Radius multiplier λ.
-    pub rmul: f64,
-    /// Element tensile strength σc (Pa).
-    pub ten: f64,
-    /// Element cohesion c (Pa).
-    pub coh: f64,
-    /// Element friction angle φ (degrees).
-    pub fa_deg: f64,
-    /// Friction coefficient μ of broken elements.
-    pub fric: f64,
-}
-
-impl FlatJointModel {
-    /// Flat joints with a parallel bond's modulus, ratio, radius multiplier and strengths, and
-    /// friction coefficient `fric` for broken elements.
-    pub fn from_bond(b: &BondModel, fric: f64) -> Self {
-        Self {
-            emod: b.emod,
-            kratio: b.kratio,
-            rmul: b.rmul,
-            ten: b.ten,
-            coh: b.coh,
-            fa_deg: b.fa_deg,
-            fric,
-        }
-    }
-
-    /// Flat-joint parameters for particles of radii r1, r2 (m) with `nr` × `nal` elements,
-    /// strength factor `s` and stiffness factor `k`.
-    pub fn params(&self, r1: f64, r2: f64, (nr, nal): (u8, u8), s: f64, k: f64) -> FlatJointParams {
-        let mut p = FlatJointParams::from_deformability(
-            self.emod,
-            self.kratio,
-            self.rmul,
-            r1,
-            r2,
-            nr,
-            nal,
-            self.ten,
-            self.coh,
-            self.fa_deg,
-            self.fric,
-        );
-        p.ten *= s;
-        p.coh *= s;
-        p.kn *= k;
-        p.ks *= k;
-        p
-    }
-}
+pub use gbdem_engine::models::flat_joint::FlatJointModel;
+pub use gbdem_engine::models::parallel_bond::BondModel;
 
 /// What cements contacts inside grains.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -268,17 +171,6 @@ pub struct MineralModel {
     /// Flat joints inside grains of this mineral (used with [`IntraGrainModel::FlatJoint`]).
     #[serde(default)]
     pub flat_joint: Option<FlatJointModel>,
-}
-
-/// How the stiffness of a smooth joint follows from the interface moduli.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum JointStiffnessRule {
-    /// sj_kn = (E* + Ē*)/(R1 + R2): the joint stands in for both the linear spring and the bond
-    /// it replaces, keeping the intra/inter stiffness contrast of the table (default).
-    SumOfModuli,
-    /// sj_kn = Ē*/(R1 + R2), the same length rule as pb_kn.
-    BondModulus,
 }
 
 /// Where the smooth-joint normal comes from.
@@ -630,21 +522,14 @@ impl GbmModel {
 
     fn joint_params(&self, r1: f64, r2: f64, s: f64, k: f64) -> JointParams {
         let i = &self.interface;
-        let modulus = match i.joint_stiffness {
-            JointStiffnessRule::SumOfModuli => i.linear.emod + i.bond.emod,
-            JointStiffnessRule::BondModulus => i.bond.emod,
-        };
-        let kn = modulus / (r1 + r2) * k;
-        JointParams {
-            kn,
-            ks: kn / i.bond.kratio,
-            radius: i.bond.rmul * r1.min(r2),
-            ten: i.bond.ten * s,
-            coh: i.bond.coh * s,
-            tan_fa: i.bond.fa_deg.to_radians().tan(),
+        let joint = JointModel {
+            stiffness: i.joint_stiffness,
+            linear_emod: i.linear.emod,
+            bond: i.bond,
             fric: i.joint_fric,
-            tan_da: i.joint_dilation_deg.to_radians().tan(),
-        }
+            dilation_deg: i.joint_dilation_deg,
+        };
+        joint.params(r1, r2, s, k)
     }
 }
 

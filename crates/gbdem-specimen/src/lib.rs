@@ -16,4 +16,4 @@ pub mod vessel;
 pub use error::SpecimenError;
 pub use packing::{GenesisSummary, PackingParams, PackingReport, SizeDistribution, make_packing};
 pub use specimen::{EngineSettings, Specimen, make_specimen};
-pub use vessel::Vessel;
+pub use vessel::{BrazilianJaws, Vessel};

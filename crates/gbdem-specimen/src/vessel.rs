@@ -247,3 +247,22 @@ impl Vessel {
         areas[0] * h
     }
 }
+
+/// The loading platens of the Brazilian test.
+///
+/// Not part of `gbdem_lab::LoadingParams` (and so not of checkpoints): the choice only shapes the walls
+/// that `gbdem_lab::LabRun::with_jaws` makes, and the run reads it back from their shape.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum BrazilianJaws {
+    /// Two flat platens normal to the loading axis (PFC's usual set-up; default).
+    #[default]
+    Flat,
+    /// Two curved jaws (ISRM suggested method): concave cylinders of radius `radius_ratio` ×
+    /// the disc radius, coaxial with the disc's thickness direction, each touching the disc at
+    /// one end of the loaded diameter. ISRM uses 1.5, which spreads the load over an arc of
+    /// about 10° at failure.
+    Curved {
+        /// Jaw radius over disc radius, > 1.
+        radius_ratio: f64,
+    },
+}

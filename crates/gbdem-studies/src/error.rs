@@ -25,7 +25,7 @@ pub enum StudyError {
         /// What failed.
         message: String,
     },
-    /// A file written or read through gbdem-io failed (the message names the file).
+    /// A file written or read through gbdem-output or gbdem-config failed (the message names the file).
     #[error("{0}")]
     File(String),
     /// A lab run of an evaluation failed (engine fault, interrupted run, …).
@@ -61,8 +61,8 @@ impl StudyError {
     }
 }
 
-impl From<gbdem_io::config::ConfigError> for StudyError {
-    fn from(e: gbdem_io::config::ConfigError) -> Self {
+impl From<gbdem_config::ConfigError> for StudyError {
+    fn from(e: gbdem_config::ConfigError) -> Self {
         StudyError::Input {
             file: e.file.display().to_string(),
             key: e.key.clone(),
@@ -71,9 +71,18 @@ impl From<gbdem_io::config::ConfigError> for StudyError {
     }
 }
 
-impl From<gbdem_io::IoError> for StudyError {
-    fn from(e: gbdem_io::IoError) -> Self {
+impl From<gbdem_output::IoError> for StudyError {
+    fn from(e: gbdem_output::IoError) -> Self {
         StudyError::File(e.to_string())
+    }
+}
+
+/// A studies error as a run-layer error (`anyhow`), input errors staying input errors.
+pub fn study_error(e: StudyError) -> anyhow::Error {
+    if e.is_input() {
+        gbdem_run::error::input(e.to_string())
+    } else {
+        anyhow::anyhow!("{e}")
     }
 }
 

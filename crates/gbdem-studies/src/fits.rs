@@ -107,7 +107,7 @@ pub fn equation(coefficients: &[f64], var: &str) -> String {
     };
     let mut s = String::new();
     for (k, &c) in coefficients.iter().enumerate() {
-        let mag = crate::report::sig(c.abs(), 4);
+        let mag = crate::format::sig(c.abs(), 4);
         let term = match k {
             0 => mag,
             1 => format!("{mag} {var}"),

@@ -3,16 +3,17 @@
 //! Every number at any depth becomes one column named by its dotted path
 //! (`ucs_mpa`, `cracks.total`, `sigma_ci_mpa.crack_count`, `specimen.grains`); `null` becomes
 //! NaN (a property the run could not determine, e.g. σcd without a volumetric reversal).
-//! Strings, booleans and arrays are left out, and so is the `thresholds` object (the
-//! threshold methods' parameters, not properties). Two derived columns pick one threshold per
+//! Strings, booleans and arrays are left out, and so are the `thresholds` object (the
+//! threshold methods' parameters, not properties) and the `summary_version`. Two derived columns pick one threshold per
 //! run in the order the run's own figures use: `sigma_ci_mpa.preferred` (lateral-strain
 //! response, else crack volumetric strain, else crack count) and `sigma_cd_mpa.preferred`
 //! (volumetric reversal, else crack count).
 
 use serde_json::Value;
 
-/// Top-level objects that are not properties and are left out.
-pub const EXCLUDED: &[&str] = &["thresholds"];
+/// Top-level keys that are not properties and are left out: the threshold methods'
+/// parameters and the schema version.
+pub const EXCLUDED: &[&str] = &["thresholds", "summary_version"];
 
 /// Preference order of the σci methods for `sigma_ci_mpa.preferred`.
 pub const CI_PREFERENCE: &[&str] = &[

@@ -11,7 +11,7 @@ use crate::error::{Result, StudyError};
 /// Parse `text` (from `origin`, for messages) into `T`. Unknown keys and wrong types are input
 /// errors naming the key path (`parameter[0].values: invalid type …`).
 pub fn parse_toml<T: DeserializeOwned>(text: &str, origin: &Path) -> Result<T> {
-    let table = gbdem_io::config::parse_table(text, origin)?;
+    let table = gbdem_config::parse_table(text, origin)?;
     serde_path_to_error::deserialize(table).map_err(|e| {
         let path = e.path().to_string();
         let mut key = if path == "." { String::new() } else { path };

@@ -35,82 +35,32 @@ use serde::Deserialize;
 use crate::error::{Result, StudyError};
 use crate::parse::{parse_toml, toml_number};
 
-/// Where the material model comes from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum MaterialRef {
-    /// A built-in preset by name (`preset = "mudstone"`).
-    Preset(String),
-    /// A material file (`material = "rock.toml"`, resolved against the spec file's folder).
-    File(PathBuf),
-}
+pub use gbdem_run::{MaterialRef, TestSpec};
 
-impl MaterialRef {
-    /// How a report names the material: "the preset `mudstone`" or "the material file `path`".
-    pub fn describe(&self) -> String {
-        match self {
-            MaterialRef::Preset(name) => format!("the preset `{name}`"),
-            MaterialRef::File(path) => format!("the material file `{}`", path.display()),
+/// From the `preset` and `material` keys of a spec file (`material` relative to `origin`'s
+/// folder); neither means the `mudstone` preset.
+pub fn material_from_keys(
+    preset: Option<String>,
+    material: Option<String>,
+    origin: &Path,
+) -> Result<MaterialRef> {
+    match (preset, material) {
+        (Some(_), Some(_)) => Err(StudyError::input(
+            origin,
+            "material",
+            "give either `preset` or `material`, not both",
+        )),
+        (Some(p), None) => Ok(MaterialRef::Preset(p)),
+        (None, Some(m)) => {
+            let p = PathBuf::from(&m);
+            let p = if p.is_absolute() {
+                p
+            } else {
+                origin.parent().map_or(p.clone(), |d| d.join(&p))
+            };
+            Ok(MaterialRef::File(p))
         }
-    }
-
-    /// From the `preset` and `material` keys of a spec file (`material` relative to `origin`'s
-    /// folder); neither means the `mudstone` preset.
-    pub fn from_keys(
-        preset: Option<String>,
-        material: Option<String>,
-        origin: &Path,
-    ) -> Result<Self> {
-        match (preset, material) {
-            (Some(_), Some(_)) => Err(StudyError::input(
-                origin,
-                "material",
-                "give either `preset` or `material`, not both",
-            )),
-            (Some(p), None) => Ok(MaterialRef::Preset(p)),
-            (None, Some(m)) => {
-                let p = PathBuf::from(&m);
-                let p = if p.is_absolute() {
-                    p
-                } else {
-                    origin.parent().map_or(p.clone(), |d| d.join(&p))
-                };
-                Ok(MaterialRef::File(p))
-            }
-            (None, None) => Ok(MaterialRef::Preset("mudstone".into())),
-        }
-    }
-}
-
-/// Which lab test a case runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum TestSpec {
-    /// Uniaxial compression.
-    Ucs,
-    /// Brazilian disc.
-    Brazilian,
-    /// Triaxial compression at a confining stress (MPa).
-    Triaxial {
-        /// σ3 (MPa).
-        confinement_mpa: f64,
-    },
-}
-
-impl TestSpec {
-    /// Short name ("ucs", "brazilian", "triaxial").
-    pub fn name(&self) -> &'static str {
-        match self {
-            TestSpec::Ucs => "ucs",
-            TestSpec::Brazilian => "brazilian",
-            TestSpec::Triaxial { .. } => "triaxial",
-        }
-    }
-
-    /// The summary column holding this test's strength.
-    pub fn strength_column(&self) -> &'static str {
-        match self {
-            TestSpec::Brazilian => "tensile_strength_mpa",
-            _ => "ucs_mpa",
-        }
+        (None, None) => Ok(MaterialRef::Preset("mudstone".into())),
     }
 }
 
@@ -312,7 +262,7 @@ fn seeds_from(file: Option<SeedsFile>, origin: &Path) -> Result<Vec<u64>> {
 /// Check override strings (`key.path=value`) of the `set` key.
 pub fn check_set(set: &[String], origin: &Path) -> Result<()> {
     for (i, s) in set.iter().enumerate() {
-        gbdem_io::config::Override::parse(s).map_err(|e| {
+        gbdem_config::Override::parse(s).map_err(|e| {
             StudyError::input(origin, format!("set[{i}]"), format!("{s:?}: {}", e.message))
         })?;
     }
@@ -345,7 +295,7 @@ impl SweepSpec {
     pub fn from_str(text: &str, origin: impl AsRef<Path>) -> Result<SweepSpec> {
         let origin = origin.as_ref();
         let f: SweepFile = parse_toml(text, origin)?;
-        let material = MaterialRef::from_keys(f.preset, f.material, origin)?;
+        let material = material_from_keys(f.preset, f.material, origin)?;
         check_set(&f.set, origin)?;
         let test = parse_test(f.test.as_deref(), f.confinement_mpa, origin)?;
         let seeds = seeds_from(f.seeds, origin)?;

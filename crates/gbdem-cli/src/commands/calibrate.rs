@@ -1,306 +1,43 @@
 //! `gbdem calibrate CAL.toml --out DIR`: tune micro-parameters so the seed-averaged lab
-//! properties meet the targets (Nelder–Mead, gbdem-studies), writing the calibrated material
-//! file and a Table-1-style report. Every evaluation's runs live in `DIR/evals/<hash>/` and
-//! every result in `DIR/evaluations.json`, so a re-run replays the finished evaluations and
-//! resumes an interrupted one. One progress line per evaluation on stderr unless `--quiet`.
-
-use std::path::{Path, PathBuf};
+//! properties meet the targets (`gbdem_studies::run::calibrate`); one line per evaluation on
+//! stderr unless `--quiet`, the target table on stdout.
 
 use anyhow::Result;
-use gbdem_studies::calibrate::{
-    CalProblem, EvalCache, EvalRecord, EvalRequest, Evaluator, calibrate, fingerprint,
-};
-use gbdem_studies::files;
-use gbdem_studies::properties::{LabRuns, Measured, Needs, measure};
-use gbdem_studies::spec::TestSpec;
+use gbdem_studies::report::{calibration::target_rows, pct, sig};
 
 use crate::cli::CalibrateArgs;
-use crate::commands::common::load_model;
-use crate::commands::sweep::{
-    Job, model_args, prepare_study_dir, run_jobs, study_error, validate_jobs,
-};
-
-/// Up to this many parameters every corner of the box is checked before a calibration starts.
-const MAX_CORNER_PARAMETERS: usize = 8;
-
-/// Marker file of a calibration folder (a copy of the specification).
-const MARKER: &str = "calibrate.toml";
-
-struct CliEvaluator<'a> {
-    out: PathBuf,
-    problem: &'a CalProblem,
-    /// Threads of each lab run of an evaluation.
-    threads_per_case: usize,
-    quiet: bool,
-    failure: Option<anyhow::Error>,
-}
-
-/// The jobs of one evaluation: for each seed, the tests the targets need.
-fn eval_jobs(
-    problem: &CalProblem,
-    dir: &Path,
-    overrides: &[String],
-    needs: &[Needs],
-    label: &str,
-) -> Vec<Job> {
-    let mut jobs = Vec::new();
-    for &seed in &problem.seeds {
-        let model = model_args(&problem.material, overrides.to_vec(), problem.quick, seed);
-        let sd = dir.join(format!("seed{seed}"));
-        let mut push = |name: String, test: TestSpec| {
-            jobs.push(Job {
-                label: format!("{label} seed {seed} {name}"),
-                dir: sd.join(&name),
-                test,
-                model: model.clone(),
-            });
-        };
-        for n in needs {
-            match n {
-                Needs::Ucs => push("ucs".into(), TestSpec::Ucs),
-                Needs::Brazilian => push("brazilian".into(), TestSpec::Brazilian),
-                Needs::Triaxial => {
-                    for &c in &problem.confinements_mpa {
-                        push(
-                            format!("triaxial_{c}mpa"),
-                            TestSpec::Triaxial { confinement_mpa: c },
-                        );
-                    }
-                }
-            }
-        }
-    }
-    jobs
-}
-
-fn lab_runs(jobs: &[Job], results: Vec<crate::commands::sweep::JobResult>) -> LabRuns {
-    let mut runs = LabRuns::default();
-    for (j, r) in jobs.iter().zip(results) {
-        match j.test {
-            TestSpec::Ucs => runs.ucs.push(r.summary),
-            TestSpec::Brazilian => runs.brazilian.push(r.summary),
-            TestSpec::Triaxial { confinement_mpa } => {
-                match runs
-                    .triaxial
-                    .iter_mut()
-                    .find(|(c, _)| *c == confinement_mpa)
-                {
-                    Some((_, list)) => list.push(r.summary),
-                    None => runs.triaxial.push((confinement_mpa, vec![r.summary])),
-                }
-            }
-        }
-    }
-    runs
-}
-
-impl Evaluator for CliEvaluator<'_> {
-    fn evaluate(&mut self, r: &EvalRequest<'_>) -> gbdem_studies::Result<Measured> {
-        let dir = self.out.join("evals").join(&r.folder);
-        let jobs = eval_jobs(
-            self.problem,
-            &dir,
-            &r.overrides,
-            r.needs,
-            &format!("evaluation {}", r.index),
-        );
-        match run_jobs(&jobs, self.threads_per_case, true, &|| {}) {
-            Ok(results) => Ok(measure(&lab_runs(&jobs, results))),
-            Err(e) => {
-                let msg = format!("{e:#}");
-                self.failure = Some(e);
-                Err(gbdem_studies::StudyError::Run(msg))
-            }
-        }
-    }
-
-    fn on_evaluation(&mut self, rec: &EvalRecord, problem: &CalProblem) {
-        if self.quiet {
-            return;
-        }
-        let params: Vec<String> = problem
-            .parameters
-            .iter()
-            .zip(&rec.params)
-            .map(|(p, x)| format!("{} {}", p.name, gbdem_studies::report::sig(*x, 5)))
-            .collect();
-        let got: Vec<String> = problem
-            .targets
-            .iter()
-            .zip(&rec.errors)
-            .map(|(t, (_, e))| {
-                format!(
-                    "{} {} ({:+.1} %)",
-                    t.property.key(),
-                    gbdem_studies::report::sig(rec.measured.get(t.property), 4),
-                    e * 100.0
-                )
-            })
-            .collect();
-        eprintln!(
-            "evaluation {}/{}{}: {} → {}; objective {} (best {})",
-            rec.index + 1,
-            problem.budget,
-            if rec.cached { " [cached]" } else { "" },
-            params.join(", "),
-            got.join(", "),
-            gbdem_studies::report::sig(rec.objective, 4),
-            gbdem_studies::report::sig(rec.best_objective, 4)
-        );
-    }
-
-    fn persist(&mut self, cache: &EvalCache) -> gbdem_studies::Result<()> {
-        files::calibration::write_cache(&self.out, cache)
-    }
-}
-
-/// Keep the packing the same in every evaluation: unless the spec sets them, the genesis
-/// contact modulus and stiffness ratio are fixed at the base material's (otherwise they follow
-/// the minerals' moduli, so a stiffness parameter would also change the packing, and the
-/// objective would carry the specimen-to-specimen scatter of a new packing at every step).
-fn pin_genesis(
-    problem: &mut gbdem_studies::calibrate::CalProblem,
-    base: &gbdem_io::config::MaterialFile,
-) -> Result<()> {
-    let cfg = base.resolve().map_err(|e| study_error(e.into()))?;
-    let sets = |key: &str| {
-        problem
-            .set
-            .iter()
-            .any(|s| s.split('=').next().map(str::trim) == Some(key))
-    };
-    let mut pins = Vec::new();
-    if !sets("genesis.contact_emod_gpa") {
-        pins.push(format!(
-            "genesis.contact_emod_gpa={:?}",
-            cfg.packing.contact_emod / 1e9
-        ));
-    }
-    if !sets("genesis.contact_kratio") {
-        pins.push(format!(
-            "genesis.contact_kratio={:?}",
-            cfg.packing.contact_kratio
-        ));
-    }
-    pins.append(&mut problem.set);
-    problem.set = pins;
-    Ok(())
-}
+use crate::progress::Console;
 
 /// `gbdem calibrate`.
 pub fn run(args: &CalibrateArgs) -> Result<()> {
-    let text = files::read_text(&args.spec).map_err(study_error)?;
-    let spec =
-        gbdem_studies::calibrate::CalSpec::from_str(&text, &args.spec).map_err(study_error)?;
-    let no_set: [&str; 0] = [];
-    let raw = files::load_material(&spec.material, &no_set).map_err(study_error)?;
-    let base = raw
-        .with_overrides(&spec.set)
-        .map_err(|e| study_error(e.into()))?;
-    let table = base.to_table().map_err(|e| study_error(e.into()))?;
-    let mut problem = spec.resolve(&table).map_err(study_error)?;
-    pin_genesis(&mut problem, &base)?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from("runs").join(format!(
-            "calibrate-{}",
-            args.spec
-                .file_stem()
-                .map_or("cal".into(), |s| s.to_string_lossy().into_owned())
-        ))
-    });
-    // the start and the corners of the box must give valid material files (all 2ⁿ corners
-    // up to n = MAX_CORNER_PARAMETERS, else the all-minimum and all-maximum ones), so that a
-    // calibration does not stop at an invalid point half-way
-    let n = problem.parameters.len();
-    let mut corners: Vec<Vec<f64>> = vec![problem.start()];
-    if n <= MAX_CORNER_PARAMETERS {
-        for mask in 0..1usize << n {
-            corners.push(
-                problem
-                    .parameters
-                    .iter()
-                    .enumerate()
-                    .map(|(k, p)| if mask >> k & 1 == 1 { p.max } else { p.min })
-                    .collect(),
-            );
-        }
-    } else {
-        corners.push(problem.parameters.iter().map(|p| p.min).collect());
-        corners.push(problem.parameters.iter().map(|p| p.max).collect());
-    }
-    for x in &corners {
-        let jobs = eval_jobs(
-            &problem,
-            &out,
-            &problem.overrides(x),
-            &problem.needs(),
-            "check",
-        );
-        validate_jobs(&jobs)?;
-    }
-    let material_text = load_model(&model_args(
-        &problem.material,
-        problem.set.clone(),
-        problem.quick,
-        0,
-    ))?
-    .text;
-    prepare_study_dir(&out, MARKER)?;
-    let _lock = crate::commands::common::lock_folder(&out)?;
-    gbdem_io::atomic::write_atomic(out.join(MARKER), text.as_bytes())?;
-    let fp = fingerprint(&problem, &material_text);
-    let mut cache = files::calibration::read_cache(&out, &fp).map_err(study_error)?;
+    let console = Console::new(args.quiet);
+    let cal = gbdem_studies::run::calibrate::run(
+        &args.spec,
+        args.out.clone(),
+        args.threads_per_case,
+        &console,
+    )?;
     if !args.quiet {
-        eprintln!(
-            "calibrate: {} parameter(s), {} target(s), {} seed(s) per evaluation, budget {} evaluations, {} cached → {}",
-            problem.parameters.len(),
-            problem.targets.len(),
-            problem.seeds.len(),
-            problem.budget,
-            cache.entries.len(),
-            out.display()
-        );
-    }
-    let mut ev = CliEvaluator {
-        out: out.clone(),
-        problem: &problem,
-        threads_per_case: args.threads_per_case,
-        quiet: args.quiet,
-        failure: None,
-    };
-    let outcome = match calibrate(&problem, &mut cache, &mut ev) {
-        Ok(o) => o,
-        Err(e) => {
-            return Err(match ev.failure.take() {
-                Some(f) => f.context("the calibration stopped; run the same command again to continue (finished evaluations are replayed from evaluations.json)"),
-                None => study_error(e),
-            });
-        }
-    };
-    files::calibration::write_outputs(&out, &problem, &outcome, &raw).map_err(study_error)?;
-    if !args.quiet {
-        let best = outcome.best();
-        eprintln!("stopped: {}", outcome.stop.text());
-        for (p, x) in problem.parameters.iter().zip(&best.params) {
-            eprintln!("  {} = {}", p.name, gbdem_studies::report::sig(*x, 6));
+        let best = cal.outcome.best();
+        eprintln!("stopped: {}", cal.outcome.stop.text());
+        for (p, x) in cal.problem.parameters.iter().zip(&best.params) {
+            eprintln!("  {} = {}", p.name, sig(*x, 6));
         }
     }
     println!("| property | target | achieved | difference (%) |\n|---|---|---|---|");
-    for (label, target, got, d) in
-        gbdem_studies::report::calibration::target_rows(&problem, &outcome)
-    {
+    for (label, target, got, d) in target_rows(&cal.problem, &cal.outcome) {
         println!(
             "| {label} | {} | {} | {} |",
-            gbdem_studies::report::sig(target, 4),
-            gbdem_studies::report::sig(got, 4),
-            gbdem_studies::report::pct(d)
+            sig(target, 4),
+            sig(got, 4),
+            pct(d)
         );
     }
     if !args.quiet {
         eprintln!(
             "→ {}/{} and calibration.md",
-            out.display(),
-            files::calibration::MATERIAL_FILE
+            cal.out.display(),
+            gbdem_studies::files::calibration::MATERIAL_FILE
         );
     }
     Ok(())

@@ -7,7 +7,7 @@ use crate::exit::input;
 
 /// Run the command.
 pub fn run(args: &CheckArgs) -> Result<()> {
-    let file = gbdem_io::config::MaterialFile::load_with_overrides(&args.file, &args.set)
+    let file = gbdem_config::MaterialFile::load_with_overrides(&args.file, &args.set)
         .map_err(|e| input(e.to_string()))?;
     let full = file.resolve().map_err(|e| input(e.to_string()))?;
     file.resolve_with(true).map_err(|e| input(e.to_string()))?;

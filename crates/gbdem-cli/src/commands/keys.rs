@@ -1,4 +1,4 @@
-//! `gbdem keys`: the material-file key reference ([`gbdem_io::config::reference`]).
+//! `gbdem keys`: the material-file key reference ([`gbdem_config::reference`]).
 
 use anyhow::Result;
 
@@ -7,7 +7,7 @@ use crate::exit::input;
 
 /// Run the command.
 pub fn run(args: &KeysArgs) -> Result<()> {
-    use gbdem_io::config::reference::{reference_markdown, reference_text};
+    use gbdem_config::reference::{reference_markdown, reference_text};
     if args.markdown {
         print!("{}", reference_markdown());
         return Ok(());

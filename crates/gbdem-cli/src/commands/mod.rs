@@ -1,23 +1,21 @@
 //! One module per command.
 
-pub mod analyze;
+mod analyze;
 mod bench;
 mod calibrate;
+mod case;
 mod check;
-#[cfg(test)]
-mod checkpoint_layout;
-pub mod common;
+mod common;
 mod keys;
-pub mod lab;
-pub mod outputs;
+mod lab;
 mod preset;
 mod reproduce;
-pub mod specimen;
-pub mod sweep;
+mod specimen;
+mod sweep;
 
-use gbdem_lab::TestKind;
+use gbdem_run::LabCommand;
 
-use crate::cli::Command;
+use crate::cli::{CaseCommand, Command, StudyCommand};
 
 /// Run a command.
 pub fn run(command: Command) -> anyhow::Result<()> {
@@ -26,14 +24,16 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Check(args) => check::run(&args),
         Command::Keys(args) => keys::run(&args),
         Command::Specimen(args) => specimen::run(&args),
-        Command::Ucs(args) => lab::single(&args, TestKind::Ucs),
-        Command::Brazilian(args) => lab::single(&args, TestKind::Brazilian),
-        Command::Triaxial(args) => lab::triaxial(&args),
-        Command::Characterize(args) => lab::characterize(&args),
+        Command::Ucs(args) => lab::run(&args, LabCommand::Ucs, None),
+        Command::Brazilian(args) => lab::run(&args, LabCommand::Brazilian, None),
+        Command::Triaxial(args) => lab::series(&args, LabCommand::Triaxial),
+        Command::Characterize(args) => lab::series(&args, LabCommand::Characterize),
         Command::Analyze(args) => analyze::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
+        Command::Case(CaseCommand::Run(args)) => case::run(&args),
+        Command::Study(StudyCommand::Status(args)) => case::status(&args),
     }
 }

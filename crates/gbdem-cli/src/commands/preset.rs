@@ -9,19 +9,19 @@ use crate::exit::input;
 pub fn run(args: &PresetArgs) -> Result<()> {
     match &args.name {
         None => {
-            for name in gbdem_io::config::preset_names() {
+            for name in gbdem_config::preset_names() {
                 println!("{name}");
             }
             Ok(())
         }
-        Some(name) => match gbdem_io::config::preset(name) {
+        Some(name) => match gbdem_config::preset(name) {
             Some(text) => {
                 print!("{text}");
                 Ok(())
             }
             None => Err(input(format!(
                 "unknown preset `{name}`; the presets are: {}",
-                gbdem_io::config::preset_names().join(", ")
+                gbdem_config::preset_names().join(", ")
             ))),
         },
     }

@@ -296,9 +296,10 @@ fn a_specimen_whose_arrays_do_not_fit_together_is_rejected() {
     let spec = dir.join("spec");
     quick_specimen(&spec);
     let file = spec.join("specimen.gbdem");
-    let mut s: gbdem_specimen::Specimen = gbdem_io::checkpoint::load(&file, "specimen-v2").unwrap();
+    let mut s: gbdem_specimen::Specimen =
+        gbdem_output::checkpoint::load(&file, "specimen-v2").unwrap();
     s.world.particles.radius.pop();
-    gbdem_io::checkpoint::save(&file, "specimen-v2", "gbdem test", &s).unwrap();
+    gbdem_output::checkpoint::save(&file, "specimen-v2", "gbdem test", &s).unwrap();
     let out = dir.join("out");
     expect_rejected(
         &[

@@ -518,3 +518,48 @@ fn a_hardening_triaxial_stops_on_its_plateau() {
     assert!(sigma1 > 2.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// SIGTERM (what a batch scheduler sends at its time limit) stops a run as Ctrl-C does: the
+/// state is saved, the exit code is 130, and `--resume` finishes the run from there.
+#[test]
+fn sigterm_saves_the_state_for_a_resume() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+    let dir = temp_dir("sigterm");
+    let out = dir.join("ucs");
+    let mut child = gbdem()
+        .args(["--threads", "1", "ucs", "--quick", "--quiet", "--out"])
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait until the loading has written its first history rows
+    let frames = out.join("frames.bin");
+    let t = Instant::now();
+    while std::fs::metadata(&frames).map_or(0, |m| m.len()) == 0 {
+        assert!(
+            t.elapsed() < Duration::from_secs(300),
+            "the loading never began"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "the run ended first");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("the state is saved"), "{err}");
+    assert!(out.join("checkpoint.gbdem").exists());
+    assert!(!out.join("lab_summary.json").exists());
+    let resumed = run(&["ucs", "--resume", out.to_str().unwrap(), "--quiet"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    assert!(out.join("lab_summary.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

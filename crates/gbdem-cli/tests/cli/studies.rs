@@ -454,3 +454,71 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `gbdem sweep --plan` writes the study folder and its case list and runs nothing;
+/// `gbdem case run DIR --index N` runs one case on its own; `gbdem study status` reads where
+/// each case stands; the sweep run afterwards reads that case back instead of running it.
+#[test]
+fn a_planned_sweep_runs_case_by_case() {
+    let dir = temp_dir("planned");
+    let spec = dir.join("sweep.toml");
+    std::fs::write(
+        &spec,
+        format!("name = \"plan\"\nquick = true\nset = {SMALL}\nseeds = [1, 2]\n[[parameter]]\nkey = \"minerals.clay.fraction\"\nvalues = [0.3]\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let d = out.to_str().unwrap();
+    let plan = gbdem()
+        .args(["sweep", spec.to_str().unwrap(), "--plan", "--out", d])
+        .output()
+        .unwrap();
+    assert!(plan.status.success(), "{}", stderr(&plan));
+    let list: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("cases.json")).unwrap()).unwrap();
+    assert_eq!(list["cases"].as_array().unwrap().len(), 2, "{list}");
+    assert!(!out.join("sweep.csv").exists(), "--plan ran the sweep");
+    let status = || {
+        let o = gbdem().args(["study", "status", d]).output().unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    assert_eq!(status().matches("not started").count(), 2, "{}", status());
+    let case = |index: &str| {
+        gbdem()
+            .args(["--threads", "1", "case", "run", d, "--index", index])
+            .output()
+            .unwrap()
+    };
+    let one = case("1");
+    assert!(one.status.success(), "{}", stderr(&one));
+    let s = status();
+    assert!(
+        s.lines().any(|l| l.starts_with("1\tfinished"))
+            && s.lines().any(|l| l.starts_with("0\tnot started")),
+        "{s}"
+    );
+    assert_rejected(&case("5"), "--index 5: the study has 2 cases (0 to 1)");
+    let rest = gbdem()
+        .args([
+            "--threads",
+            "1",
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            d,
+        ])
+        .output()
+        .unwrap();
+    let err = stderr(&rest);
+    assert!(rest.status.success(), "{err}");
+    assert!(
+        err.lines()
+            .any(|l| l.contains("seed2") && l.contains("(finished earlier)")),
+        "{err}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert_eq!(status().matches("finished").count(), 2);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -2,13 +2,10 @@
 
 use rayon::prelude::*;
 
+use crate::chunks::NEIGHBOUR_CHUNK as CHUNK;
 use crate::detection::grid::CellGrid;
 use crate::math::Vec3;
 use crate::walls::Wall;
-
-/// Particles per parallel work item when listing pairs (fixed, so the output order never
-/// depends on the thread count).
-const CHUNK: usize = 2048;
 
 /// All pairs (i, j), i < j, with |xj − xi| < Ri + Rj + skin, sorted by (i, j).
 pub fn ball_pairs(pos: &[Vec3], radius: &[f64], skin: f64) -> Vec<(u32, u32)> {

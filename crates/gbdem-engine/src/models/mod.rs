@@ -7,9 +7,29 @@
 //! | smooth joint (PFC `smoothjoint`) | [`smooth_joint`] | grain-boundary contacts |
 //! | flat joint (PFC `flatjoint`) | [`flat_joint`] | intra-grain contacts instead of parallel bonds, and grain boundaries with `grains.boundary = "flat-joint"` |
 //!
-//! Each model has one documentation page in `docs/models/` and one golden-value data file in
-//! `crates/gbdem-engine/tests/data/`. The force pass in [`crate::step`] computes the
-//! [`Kinematics`] of a contact once and hands it to the model(s) of that contact.
+//! Each model is a folder `src/models/<name>/`: `params.rs` (fixed properties of one contact),
+//! `material.rs` (for the bonded models: the material inputs a mineral or interface gives, in
+//! PFC's deformability form, and their mapping to one contact's parameters), `state.rs`
+//! (what it carries from step to step and its per-contact record in
+//! [`crate::interactions::Interactions`]; the linear model keeps only the pair's stored shear
+//! force), `law.rs` (the update), `event.rs` (the
+//! [`crate::CrackEvent`] of a break, for models that break) and `pair.rs` (`pair_step`, the one
+//! entry point the pair pass of [`crate::step`] calls for a ball–ball pair of that model). The
+//! [`registry`] lists every model with its PFC name, its documentation page
+//! (`docs/models/<name>.md`) and its golden-value file
+//! (`crates/gbdem-engine/tests/data/<name>.toml`); the engine tests check that both exist and
+//! that the golden suite runs the file. The pair pass computes the [`Kinematics`] of a contact
+//! once and hands it to the model of that contact.
+//!
+//! **Adding a contact model** `<name>`:
+//! 1. create the folder `src/models/<name>/` (`mod.rs` re-exporting `params`, `material`,
+//!    `state`, `law`, `event`, `pair`) and declare `pub mod <name>;` below;
+//! 2. add its one line to [`registry::MODELS`], then write `docs/models/<name>.md`, the golden
+//!    file `tests/data/<name>.toml` and its runner in `tests/suite/golden.rs` (the registry test
+//!    fails until all three exist);
+//! 3. add a variant to [`crate::interactions::PairModel`] and its arm in the pair pass's
+//!    dispatch (`step/pair_pass.rs`, `pair_force`), which calls `<name>::pair_step` and nothing
+//!    else.
 //!
 //! Sign conventions (physics.md §1): the normal `n` points from particle 1 to particle 2;
 //! normal forces are positive in compression; forces are the forces on particle 2 (particle 1
@@ -17,8 +37,12 @@
 
 pub mod flat_joint;
 pub mod linear;
+mod pair;
 pub mod parallel_bond;
+pub mod registry;
 pub mod smooth_joint;
+
+pub(crate) use pair::{PairSite, PairTally};
 
 use crate::math::{Tilt, Vec3, project_to_plane, twist_in_plane};
 

@@ -262,7 +262,7 @@ def linear_file():
     )
     write(
         "linear.toml",
-        HEADER.format(model="linear contact model (src/models/linear.rs)", sections="§1.3-§1.5, §3.2-§3.3"),
+        HEADER.format(model="linear contact model (src/models/linear/)", sections="§1.3-§1.5, §3.2-§3.3"),
         [("model", "linear"), ("tolerance", 1e-12)],
         list(base.items()),
         cases,
@@ -390,7 +390,7 @@ def bond_file():
                       steps=run(base, motions)))
     write(
         "parallel_bond.toml",
-        HEADER.format(model="linear parallel bond (src/models/parallel_bond.rs)",
+        HEADER.format(model="linear parallel bond (src/models/parallel_bond/)",
                       sections="§1.3-§1.5, §4.1-§4.6"),
         [("model", "parallel_bond"), ("tolerance", 1e-12)],
         list(base.items()),
@@ -516,7 +516,7 @@ def joint_file():
          params=dict(da_deg=0.0))
     write(
         "smooth_joint.toml",
-        HEADER.format(model="smooth-joint model (src/models/smooth_joint.rs)",
+        HEADER.format(model="smooth-joint model (src/models/smooth_joint/)",
                       sections="§5.1-§5.3"),
         [("model", "smooth_joint"), ("tolerance", 1e-12)],
         list(base.items()),
@@ -770,7 +770,7 @@ def flat_joint_file():
          + [dict(n=X, gap=sigma / kn, du=[0.0, 7e-6, 0.0]) for _ in range(6)])
     write(
         "flat_joint.toml",
-        HEADER.format(model="flat-joint model (src/models/flat_joint.rs)",
+        HEADER.format(model="flat-joint model (src/models/flat_joint/)",
                       sections="§1.3-§1.5, §6 and docs/models/flat_joint.md"),
         [("model", "flat_joint"), ("tolerance", 1e-12)],
         list(base.items()),

@@ -1,4 +1,4 @@
-//! Analytic checks of the flat joint (src/models/flat_joint.rs, docs/models/flat_joint.md) on a
+//! Analytic checks of the flat joint (src/models/flat_joint/, docs/models/flat_joint.md) on a
 //! contact along x with R = 0.72 mm, E* = 1.1 GPa, κ* = 3, σc = 7 MPa, c = 5 MPa, φ = 15°,
 //! μ = 0.5, for several element layouts N_r × N_α.
 //!

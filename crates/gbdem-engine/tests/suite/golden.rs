@@ -2,7 +2,9 @@
 //! parameters, a few canonical motions (sequences of kinematic increments) and the expected
 //! forces, moments, stresses, energies and states after each step. The values were derived
 //! independently of this code by `tests/data/derive_golden.py` from the formulas of
-//! physics.md; this one generic test feeds the inputs to the model functions and compares.
+//! physics.md; this one generic test feeds the inputs to the model functions and compares. It
+//! goes over the registered models ([`gbdem_engine::models::registry`]): each has one golden
+//! file, run by its [`runner`].
 //!
 //! A value passes when |actual − expected| ≤ tolerance·|expected| + floor, with the file's
 //! relative tolerance and its absolute floor for that kind of quantity (for components that
@@ -18,6 +20,7 @@ use gbdem_engine::models::flat_joint::{
 };
 use gbdem_engine::models::linear::{self, LinearParams};
 use gbdem_engine::models::parallel_bond::{self, BondOutcome, BondParams, BondState};
+use gbdem_engine::models::registry;
 use gbdem_engine::models::smooth_joint::{self, JointParams, JointState};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -561,34 +564,28 @@ fn run_flat(c: &mut Checker, f: &FlatFile) {
 
 // ---------------------------------------------------------------------------------------------
 
-/// Every golden file in `tests/data/` matches the model functions, and there is one per model.
-#[test]
-fn model_functions_match_golden_files() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    let mut models = Vec::new();
-    let mut failures = Vec::new();
-    let mut checked = 0;
-    for path in &files {
-        let name = path.file_name().unwrap().to_string_lossy().to_string();
-        let text = std::fs::read_to_string(path).unwrap();
-        let table: toml::Table = toml::from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let model = table["model"].as_str().expect("a `model` key").to_string();
-        let parse_err = |e: toml::de::Error| -> ! { panic!("{name}: {e}") };
-        macro_rules! check {
-            ($ty:ty, $run:ident) => {{
-                let f: $ty = toml::from_str(&text).unwrap_or_else(|e| parse_err(e));
+/// What running one golden file gives: the number of values checked and the mismatches.
+pub(super) struct GoldenRun {
+    pub checked: usize,
+    pub failures: Vec<String>,
+}
+
+/// Runs a golden file's text (`name` for messages) through the model functions.
+pub(super) type GoldenRunner = fn(name: &str, text: &str) -> GoldenRun;
+
+/// The runner of the golden files of the registered model `model`, or None when this suite has
+/// none (the registry test then fails: every registered model must be covered).
+pub(super) fn runner(model: &str) -> Option<GoldenRunner> {
+    macro_rules! runner {
+        ($ty:ty, $run:ident) => {
+            Some(|name: &str, text: &str| {
+                let f: $ty = toml::from_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
                 assert!(
                     f.tolerance > 0.0 && f.tolerance <= 1e-9,
                     "{name}: tolerance"
                 );
                 let mut c = Checker {
-                    file: &name,
+                    file: name,
                     tol: f.tolerance,
                     floor: &f.floor,
                     where_: String::new(),
@@ -597,25 +594,64 @@ fn model_functions_match_golden_files() {
                 };
                 $run(&mut c, &f);
                 assert!(c.checked > 50, "{name}: only {} values checked", c.checked);
-                checked += c.checked;
-                failures.extend(c.failures);
-            }};
-        }
-        match model.as_str() {
-            "linear" => check!(LinearFile, run_linear),
-            "parallel_bond" => check!(BondFile, run_bond),
-            "smooth_joint" => check!(JointFile, run_joint),
-            "flat_joint" => check!(FlatFile, run_flat),
-            other => panic!("{name}: unknown model {other}"),
-        }
-        models.push(model);
+                GoldenRun {
+                    checked: c.checked,
+                    failures: c.failures,
+                }
+            })
+        };
     }
-    models.sort();
-    assert_eq!(
-        models,
-        ["flat_joint", "linear", "parallel_bond", "smooth_joint"],
-        "one golden file per model"
-    );
+    match model {
+        "linear" => runner!(LinearFile, run_linear),
+        "parallel_bond" => runner!(BondFile, run_bond),
+        "smooth_joint" => runner!(JointFile, run_joint),
+        "flat_joint" => runner!(FlatFile, run_flat),
+        _ => None,
+    }
+}
+
+/// The workspace root (the golden files' and doc pages' paths in the registry are relative to
+/// it).
+pub(super) fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Every registered model's golden file matches the model functions, and every golden file in
+/// `tests/data/` belongs to a registered model.
+#[test]
+fn model_functions_match_golden_files() {
+    let root = workspace_root();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    let mut run_files = Vec::new();
+    for m in registry::MODELS {
+        let path = root.join(m.golden_file);
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{}: golden file {}: {e}", m.name, path.display()));
+        let table: toml::Table = toml::from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let model = table["model"].as_str().expect("a `model` key");
+        assert_eq!(
+            model, m.name,
+            "{name}: the `model` key names the registered model"
+        );
+        let run = runner(m.name).unwrap_or_else(|| panic!("{}: no golden runner", m.name));
+        let out = run(&name, &text);
+        checked += out.checked;
+        failures.extend(out.failures);
+        run_files.push(path.canonicalize().unwrap());
+    }
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            assert!(
+                run_files.contains(&p.canonicalize().unwrap()),
+                "{}: a golden file of no registered model",
+                p.display()
+            );
+        }
+    }
     assert!(
         failures.is_empty(),
         "{} of {checked} golden values differ:\n{}",

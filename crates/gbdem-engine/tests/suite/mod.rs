@@ -12,3 +12,5 @@ mod faults;
 mod flat_joint_analytic;
 mod golden;
 mod linear_analytic;
+mod module_graph;
+mod registry;

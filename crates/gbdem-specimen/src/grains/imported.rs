@@ -1,5 +1,5 @@
 //! Grains from an external tessellation: convex cells (for example a Neper `.tess`
-//! file, which `gbdem-io` reads) instead of seeds drawn here, or voxel cells (a raster
+//! file, which `gbdem-config` reads) instead of seeds drawn here, or voxel cells (a raster
 //! tessellation, [`super::raster`]), which share everything below but the assignment and
 //! the boundary normals.
 //!
@@ -25,7 +25,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::GrainError;
-use super::raster::VoxelMap;
+use super::voxels::VoxelMap;
 
 /// One face plane of an imported cell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

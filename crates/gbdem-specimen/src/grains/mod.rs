@@ -32,6 +32,7 @@ pub mod raster;
 mod relabel;
 mod seeds;
 mod stats;
+mod voxels;
 
 pub use assign::{assign_particles, assign_particles_brute_force, power_distance};
 pub use seeds::{MAX_SEEDS, MIN_DIAMETER_FRACTION, check_crystal_seed_count, generate_seeds};

@@ -20,46 +20,122 @@
 use std::collections::BTreeMap;
 
 use glam::DVec3;
-use serde::{Deserialize, Serialize};
 
 use super::GrainError;
 use super::imported::{ImportedCell, ImportedCells};
+pub use super::voxels::VoxelMap;
 
-/// A voxel grain map.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct VoxelMap {
-    /// Lower corner of voxel (0, 0, 0), m.
-    pub origin: DVec3,
-    /// Voxel edge lengths along x, y, z, m (each > 0).
-    pub voxel: DVec3,
-    /// Voxels along x, y, z (each ≥ 1).
-    pub dims: [usize; 3],
-    /// Per voxel (linear index `i + nx (j + ny k)`): 0 for void, else the cell's index in
-    /// [`ImportedCells::cells`] plus one.
-    pub cells: Vec<u32>,
+impl ImportedCells {
+    /// Cells from a voxel map: `ids[c]` and `groups[c]` are cell c's id and group in the
+    /// source file (`map.cells` holds c + 1). A cell without voxels gets no particles.
+    /// Errors if a voxel names a cell beyond `ids`, the map's size does not match its
+    /// dimensions, or a voxel edge is not a positive length.
+    pub fn from_voxels(
+        source: String,
+        map: VoxelMap,
+        ids: Vec<u32>,
+        groups: Option<Vec<u32>>,
+    ) -> Result<Self, GrainError> {
+        let invalid = |reason: String| GrainError::InvalidCell { id: 0, reason };
+        let n = ids.len();
+        let [nx, ny, nz] = map.dims;
+        let expected = nx.checked_mul(ny).and_then(|v| v.checked_mul(nz));
+        if map.dims.contains(&0) || expected != Some(map.cells.len()) {
+            return Err(invalid(format!(
+                "a voxel map of {nx} × {ny} × {nz} voxels has {} values",
+                map.cells.len()
+            )));
+        }
+        if !(map.voxel.min_element() > 0.0 && map.voxel.is_finite() && map.origin.is_finite()) {
+            return Err(invalid(format!(
+                "voxel size {:?} m and origin {:?} m: expected finite values, sizes > 0",
+                map.voxel.to_array(),
+                map.origin.to_array()
+            )));
+        }
+        if let Some(g) = &groups
+            && g.len() != n
+        {
+            return Err(invalid(format!("{} groups for {n} cells", g.len())));
+        }
+        let mut count = vec![0u64; n];
+        let mut sum = vec![[0u64; 3]; n];
+        let mut lo = vec![[usize::MAX; 3]; n];
+        let mut hi = vec![[0usize; 3]; n];
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = map.cells[map.index(i, j, k)];
+                    if c == 0 {
+                        continue;
+                    }
+                    let c = c as usize - 1;
+                    if c >= n {
+                        return Err(invalid(format!(
+                            "voxel ({}, {}, {}) names cell {} of {n}",
+                            i + 1,
+                            j + 1,
+                            k + 1,
+                            c + 1
+                        )));
+                    }
+                    count[c] += 1;
+                    let ijk = [i, j, k];
+                    for a in 0..3 {
+                        sum[c][a] += ijk[a] as u64;
+                        lo[c][a] = lo[c][a].min(ijk[a]);
+                        hi[c][a] = hi[c][a].max(ijk[a]);
+                    }
+                }
+            }
+        }
+        let voxel_volume = map.voxel.x * map.voxel.y * map.voxel.z;
+        let corner = |v: [usize; 3], plus: f64| {
+            map.origin
+                + DVec3::new(v[0] as f64 + plus, v[1] as f64 + plus, v[2] as f64 + plus) * map.voxel
+        };
+        let cells = (0..n)
+            .map(|c| {
+                let (seed, min, max) = if count[c] == 0 {
+                    // no voxels: neutral in every box, never assigned a particle
+                    (
+                        map.origin,
+                        DVec3::splat(f64::INFINITY),
+                        DVec3::splat(f64::NEG_INFINITY),
+                    )
+                } else {
+                    let m = count[c] as f64;
+                    let centroid = DVec3::new(
+                        sum[c][0] as f64 / m + 0.5,
+                        sum[c][1] as f64 / m + 0.5,
+                        sum[c][2] as f64 / m + 0.5,
+                    );
+                    (
+                        map.origin + centroid * map.voxel,
+                        corner(lo[c], 0.0),
+                        corner(hi[c], 1.0),
+                    )
+                };
+                ImportedCell {
+                    id: ids[c],
+                    seed,
+                    group: groups.as_ref().map(|g| g[c]),
+                    planes: Vec::new(),
+                    min,
+                    max,
+                    volume: count[c] as f64 * voxel_volume,
+                }
+            })
+            .collect();
+        Ok(Self {
+            source,
+            cells,
+            voxels: Some(map),
+        })
+    }
 }
 
 impl VoxelMap {
-    /// Linear index of voxel (i, j, k).
-    fn index(&self, i: usize, j: usize, k: usize) -> usize {
-        i + self.dims[0] * (j + self.dims[1] * k)
-    }
-
-    /// Voxel coordinates of the voxel holding `x`, if `x` is inside the map (a point on a
-    /// voxel face belongs to the upper voxel).
-    fn voxel_of(&self, x: DVec3) -> Option<[usize; 3]> {
-        let f = (x - self.origin) / self.voxel;
-        let mut out = [0usize; 3];
-        for a in 0..3 {
-            let v = f[a].floor();
-            if !(v >= 0.0 && v < self.dims[a] as f64) {
-                return None;
-            }
-            out[a] = v as usize;
-        }
-        Some(out)
-    }
-
     /// The cell index (not plus one) of the non-void voxel nearest to `x` within `r` (m),
     /// with its distance, if any. Distance: from `x` to the voxel's box; ties: the lower
     /// linear index. The search visits shells of voxels around the voxel nearest to `x`
@@ -202,116 +278,6 @@ impl VoxelMap {
                 (s.length() >= 0.5 * gross_area && s != DVec3::ZERO).then(|| (a, b, s.normalize()))
             })
             .collect()
-    }
-}
-
-impl ImportedCells {
-    /// Cells from a voxel map: `ids[c]` and `groups[c]` are cell c's id and group in the
-    /// source file (`map.cells` holds c + 1). A cell without voxels gets no particles.
-    /// Errors if a voxel names a cell beyond `ids`, the map's size does not match its
-    /// dimensions, or a voxel edge is not a positive length.
-    pub fn from_voxels(
-        source: String,
-        map: VoxelMap,
-        ids: Vec<u32>,
-        groups: Option<Vec<u32>>,
-    ) -> Result<Self, GrainError> {
-        let invalid = |reason: String| GrainError::InvalidCell { id: 0, reason };
-        let n = ids.len();
-        let [nx, ny, nz] = map.dims;
-        let expected = nx.checked_mul(ny).and_then(|v| v.checked_mul(nz));
-        if map.dims.contains(&0) || expected != Some(map.cells.len()) {
-            return Err(invalid(format!(
-                "a voxel map of {nx} × {ny} × {nz} voxels has {} values",
-                map.cells.len()
-            )));
-        }
-        if !(map.voxel.min_element() > 0.0 && map.voxel.is_finite() && map.origin.is_finite()) {
-            return Err(invalid(format!(
-                "voxel size {:?} m and origin {:?} m: expected finite values, sizes > 0",
-                map.voxel.to_array(),
-                map.origin.to_array()
-            )));
-        }
-        if let Some(g) = &groups
-            && g.len() != n
-        {
-            return Err(invalid(format!("{} groups for {n} cells", g.len())));
-        }
-        let mut count = vec![0u64; n];
-        let mut sum = vec![[0u64; 3]; n];
-        let mut lo = vec![[usize::MAX; 3]; n];
-        let mut hi = vec![[0usize; 3]; n];
-        for k in 0..nz {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let c = map.cells[map.index(i, j, k)];
-                    if c == 0 {
-                        continue;
-                    }
-                    let c = c as usize - 1;
-                    if c >= n {
-                        return Err(invalid(format!(
-                            "voxel ({}, {}, {}) names cell {} of {n}",
-                            i + 1,
-                            j + 1,
-                            k + 1,
-                            c + 1
-                        )));
-                    }
-                    count[c] += 1;
-                    let ijk = [i, j, k];
-                    for a in 0..3 {
-                        sum[c][a] += ijk[a] as u64;
-                        lo[c][a] = lo[c][a].min(ijk[a]);
-                        hi[c][a] = hi[c][a].max(ijk[a]);
-                    }
-                }
-            }
-        }
-        let voxel_volume = map.voxel.x * map.voxel.y * map.voxel.z;
-        let corner = |v: [usize; 3], plus: f64| {
-            map.origin
-                + DVec3::new(v[0] as f64 + plus, v[1] as f64 + plus, v[2] as f64 + plus) * map.voxel
-        };
-        let cells = (0..n)
-            .map(|c| {
-                let (seed, min, max) = if count[c] == 0 {
-                    // no voxels: neutral in every box, never assigned a particle
-                    (
-                        map.origin,
-                        DVec3::splat(f64::INFINITY),
-                        DVec3::splat(f64::NEG_INFINITY),
-                    )
-                } else {
-                    let m = count[c] as f64;
-                    let centroid = DVec3::new(
-                        sum[c][0] as f64 / m + 0.5,
-                        sum[c][1] as f64 / m + 0.5,
-                        sum[c][2] as f64 / m + 0.5,
-                    );
-                    (
-                        map.origin + centroid * map.voxel,
-                        corner(lo[c], 0.0),
-                        corner(hi[c], 1.0),
-                    )
-                };
-                ImportedCell {
-                    id: ids[c],
-                    seed,
-                    group: groups.as_ref().map(|g| g[c]),
-                    planes: Vec::new(),
-                    min,
-                    max,
-                    volume: count[c] as f64 * voxel_volume,
-                }
-            })
-            .collect();
-        Ok(Self {
-            source,
-            cells,
-            voxels: Some(map),
-        })
     }
 }
 

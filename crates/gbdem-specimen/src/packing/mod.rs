@@ -555,7 +555,8 @@ pub fn domain_for(vessel: &Vessel) -> Aabb {
 }
 
 /// The `genesis` object of a specimen's `summary.json` (units in the key names).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct GenesisSummary {
     /// Whether the last stress installation met its criteria within its step budget.
     pub converged: bool,
@@ -584,7 +585,7 @@ pub struct GenesisSummary {
 }
 
 /// Steps of one genesis phase.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PhaseSteps {
     /// Phase name: "expansion", "isotropic stress", "floaters (N)".
     pub phase: String,

@@ -42,7 +42,7 @@ use serde::Deserialize;
 use crate::error::{Result, StudyError};
 use crate::parse::{expand_pattern, lookup, parse_toml, toml_number};
 use crate::properties::{Needs, Property};
-use crate::spec::{MaterialRef, check_seeds, check_set};
+use crate::spec::{MaterialRef, check_seeds, check_set, material_from_keys};
 
 /// How a parameter maps to the optimizer's unit interval.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -265,7 +265,7 @@ impl CalSpec {
     pub fn from_str(text: &str, origin: impl AsRef<Path>) -> Result<CalSpec> {
         let origin = origin.as_ref();
         let file: CalFile = parse_toml(text, origin)?;
-        let material = MaterialRef::from_keys(file.preset.clone(), file.material.clone(), origin)?;
+        let material = material_from_keys(file.preset.clone(), file.material.clone(), origin)?;
         check_set(&file.set, origin)?;
         Ok(CalSpec {
             origin: origin.to_path_buf(),

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use gbdem_io::config::MaterialFile;
+use gbdem_config::MaterialFile;
 use serde_json::json;
 
 use crate::calibrate::{CalProblem, EvalCache, Outcome, ParamKind};
@@ -89,7 +89,7 @@ pub fn write_outputs(
             ]
         })
         .collect();
-    gbdem_io::table::write_text_rows(
+    gbdem_output::table::write_text_rows(
         dir.join("calibration.csv"),
         &["property", "target", "achieved", "difference_pct", "weight"],
         &rows,
@@ -117,7 +117,7 @@ pub fn write_outputs(
         })
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    gbdem_io::table::write_text_rows(dir.join("evaluations.csv"), &h, &rows)?;
+    gbdem_output::table::write_text_rows(dir.join("evaluations.csv"), &h, &rows)?;
     let params: Vec<serde_json::Value> = problem
         .parameters
         .iter()

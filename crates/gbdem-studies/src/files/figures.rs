@@ -1,11 +1,11 @@
-//! The studies' figures (PNG through gbdem-io's house style), each with its data as CSV next
+//! The studies' figures (PNG through gbdem-output's house style), each with its data as CSV next
 //! to it: a fit figure per swept column, the clay-fraction figure (the paper's Fig. 7
 //! analogue) and the grain-size figure (Fig. 12a analogue).
 
 use std::path::Path;
 
 use gbdem_analysis::fit::polynomial_eval;
-use gbdem_io::plot::{ErrorSeries, ErrorbarChart, Rgb, Series, errorbar_chart};
+use gbdem_output::plot::{ErrorSeries, ErrorbarChart, Rgb, Series, errorbar_chart};
 
 use crate::error::Result;
 use crate::fits::ColumnFit;
@@ -107,7 +107,7 @@ pub fn clay_figure(path: &Path, c: &ClayStudy) -> Result<()> {
         );
     }
     errorbar_chart(path, &chart)?;
-    gbdem_io::table::write_columns(
+    gbdem_output::table::write_columns(
         path.with_extension("csv"),
         &[
             ("clay_fraction", &c.h),
@@ -171,7 +171,7 @@ pub fn grain_figure(path: &Path, g: &GrainStudy) -> Result<()> {
             .points(),
     );
     errorbar_chart(path, &chart)?;
-    gbdem_io::table::write_columns(
+    gbdem_output::table::write_columns(
         path.with_extension("csv"),
         &[
             ("paper_grain_count", &g.paper_counts),

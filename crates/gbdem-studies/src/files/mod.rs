@@ -1,6 +1,6 @@
 //! Everything of the studies crate that touches files: reading the specification files,
 //! the base material and the runs' `summary.json`, and writing the tables, figures and
-//! reports (atomically, through gbdem-io).
+//! reports (atomically, through gbdem-output).
 //!
 //! * [`sweep`]: `sweep.csv`, `points.csv`, `fits.json` and the fit figures;
 //! * [`figures`]: the figures (PNG, with their data as CSV);
@@ -14,7 +14,7 @@ pub mod sweep;
 
 use std::path::Path;
 
-use gbdem_io::config::MaterialFile;
+use gbdem_config::MaterialFile;
 
 use crate::calibrate::CalSpec;
 use crate::error::{Result, StudyError};
@@ -22,7 +22,7 @@ use crate::spec::{MaterialRef, SweepSpec};
 
 /// Read a text file; a failure is an input error naming it.
 pub fn read_text(path: &Path) -> Result<String> {
-    gbdem_io::input::read_text(path)
+    gbdem_config::input::read_text(path)
         .map_err(|e| StudyError::input(path, "", format!("cannot read the file: {e}")))
 }
 
@@ -54,7 +54,7 @@ pub fn read_summary(dir: &Path) -> Result<serde_json::Value> {
 
 /// Write text atomically.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    gbdem_io::atomic::write_atomic(path, text.as_bytes())?;
+    gbdem_output::atomic::write_atomic(path, text.as_bytes())?;
     Ok(())
 }
 

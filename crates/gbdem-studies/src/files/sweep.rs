@@ -45,7 +45,7 @@ pub fn write_sweep_csv(
         })
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    gbdem_io::table::write_text_rows(path, &h, &rows)?;
+    gbdem_output::table::write_text_rows(path, &h, &rows)?;
     Ok(())
 }
 
@@ -80,7 +80,7 @@ pub fn write_points_csv(
         })
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    gbdem_io::table::write_text_rows(path, &h, &rows)?;
+    gbdem_output::table::write_text_rows(path, &h, &rows)?;
     Ok(())
 }
 

@@ -212,7 +212,7 @@ fn clay_fraction_values_keep_fractions_summing_to_one() {
         vec![1],
     );
     let base = load_material(&MaterialRef::Preset("mudstone".into()), &[] as &[&str]).unwrap();
-    let ratio = |m: &gbdem_io::config::MaterialFile, a: &str, b: &str| {
+    let ratio = |m: &gbdem_config::MaterialFile, a: &str, b: &str| {
         let f = |n: &str| m.minerals.iter().find(|(k, _)| k == n).unwrap().1.fraction;
         f(a) / f(b)
     };
