@@ -36,6 +36,7 @@ mod error;
 pub mod input;
 pub mod neper;
 pub mod overrides;
+pub mod properties;
 pub mod reference;
 mod resolve;
 pub mod schema;
@@ -49,7 +50,8 @@ use std::path::{Path, PathBuf};
 
 pub use error::ConfigError;
 pub use overrides::{Override, apply_overrides};
-pub use resolve::{EngineConfig, LabTargets, LoadingConfig, ResolvedConfig, parse_color};
+pub use properties::{LabValues, Property};
+pub use resolve::{EngineConfig, LoadingConfig, ResolvedConfig, parse_color};
 pub use schema::MaterialFile;
 
 /// Built-in presets: (name, TOML text).

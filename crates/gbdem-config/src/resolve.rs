@@ -31,9 +31,8 @@ use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
 use super::error::{ConfigError, Issue};
 use super::schema::{
     BoundariesBetweenKind, BoundaryKind, BrazilianJawsKind, CrystalSpreadKind, GrainSizingKind,
-    GrainsSection, IntraBondKind, JointKinematicsKind, JointNormalKind, LabSection, MaterialFile,
-    PaperSection, ScatterKind, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind,
-    TessellationKind,
+    GrainsSection, IntraBondKind, JointKinematicsKind, JointNormalKind, LabValues, MaterialFile,
+    ScatterKind, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind,
 };
 pub use super::values::parse_color;
 use super::values::vessel_from_spec;
@@ -82,25 +81,6 @@ pub struct LoadingConfig {
     pub brazilian_jaws: gbdem_specimen::BrazilianJaws,
 }
 
-/// Laboratory (or published) macro properties (SI); every value is optional.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LabTargets {
-    /// Uniaxial compressive strength (Pa).
-    pub ucs: Option<f64>,
-    /// Tensile strength (Pa).
-    pub tensile_strength: Option<f64>,
-    /// Young's modulus (Pa).
-    pub young: Option<f64>,
-    /// Poisson's ratio.
-    pub poisson: Option<f64>,
-    /// Mohr–Coulomb cohesion (Pa).
-    pub cohesion: Option<f64>,
-    /// Mohr–Coulomb friction angle (degrees).
-    pub friction_angle_deg: Option<f64>,
-    /// Lab stress–strain curve (absolute path); `None` for `[paper]`.
-    pub curve_csv: Option<PathBuf>,
-}
-
 /// A material file converted into the SI types of the library crates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResolvedConfig {
@@ -130,10 +110,12 @@ pub struct ResolvedConfig {
     pub engine: EngineConfig,
     /// Loading of the tests.
     pub loading: LoadingConfig,
-    /// Lab targets.
-    pub targets: LabTargets,
+    /// The lab values (`[lab]`, in the units of their keys).
+    pub targets: LabValues,
+    /// `lab.curve_csv` as an absolute path, read once to check it.
+    pub lab_curve: Option<PathBuf>,
     /// The paper's own simulated values, if the file has a `[paper]` table.
-    pub paper: Option<LabTargets>,
+    pub paper: Option<LabValues>,
     /// Seed of the genesis and the grain structure.
     pub seed: u64,
     /// Plot colour of each mineral (index = mineral id); minerals without `color` take the
@@ -163,24 +145,9 @@ impl ResolvedConfig {
     }
 }
 
-fn targets(t: &PaperSection, curve_csv: Option<PathBuf>) -> LabTargets {
-    LabTargets {
-        ucs: t.ucs_mpa.map(|v| v * MPA),
-        tensile_strength: t.tensile_strength_mpa.map(|v| v * MPA),
-        young: t.young_gpa.map(|v| v * GPA),
-        poisson: t.poisson,
-        cohesion: t.cohesion_mpa.map(|v| v * MPA),
-        friction_angle_deg: t.friction_angle_deg,
-        curve_csv,
-    }
-}
-
 /// `lab.curve_csv` resolved against the folder of `origin` and made absolute; the file is read
 /// once here, so that a missing or malformed curve is an input error before any run starts.
-pub(crate) fn resolve_curve_path(
-    origin: &Path,
-    lab: &LabSection,
-) -> Result<Option<PathBuf>, Issue> {
+pub(crate) fn resolve_curve_path(origin: &Path, lab: &LabValues) -> Result<Option<PathBuf>, Issue> {
     let Some(c) = lab.curve_csv.as_deref() else {
         return Ok(None);
     };
@@ -571,15 +538,6 @@ impl MaterialFile {
                 },
             },
         };
-        let lab = &self.lab;
-        let lab_values = PaperSection {
-            ucs_mpa: lab.ucs_mpa,
-            tensile_strength_mpa: lab.tensile_strength_mpa,
-            young_gpa: lab.young_gpa,
-            poisson: lab.poisson,
-            cohesion_mpa: lab.cohesion_mpa,
-            friction_angle_deg: lab.friction_angle_deg,
-        };
         let mineral_colors = self
             .minerals
             .iter()
@@ -614,8 +572,9 @@ impl MaterialFile {
                 skin: self.engine.skin_mm * MM,
             },
             loading,
-            targets: targets(&lab_values, resolve_curve_path(&self.origin, lab)?),
-            paper: self.paper.as_ref().map(|p| targets(p, None)),
+            targets: self.lab.clone(),
+            lab_curve: resolve_curve_path(&self.origin, &self.lab)?,
+            paper: self.paper.clone(),
             seed: g.seed,
             mineral_colors,
         })

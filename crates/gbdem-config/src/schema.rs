@@ -13,6 +13,8 @@ use std::path::PathBuf;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+pub use crate::properties::LabValues;
+
 /// A whole material file: a rock model, its specimens, the genesis and test settings, and the
 /// lab targets.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -52,12 +54,13 @@ pub struct MaterialFile {
     /// `[loading]`: lab-test loading (all keys have defaults).
     #[serde(default)]
     pub loading: LoadingSection,
-    /// `[lab]`: the laboratory targets (all optional).
+    /// `[lab]`: the laboratory values (all optional), the targets of the reports.
     #[serde(default)]
-    pub lab: LabSection,
-    /// `[paper]`: the paper's own simulated values, for reports (optional).
+    pub lab: LabValues,
+    /// `[paper]`: the paper's own simulated values, for reports (optional; same keys as
+    /// `[lab]` without `curve_csv`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub paper: Option<PaperSection>,
+    pub paper: Option<LabValues>,
     /// Where the file came from: its path as given, or `<preset NAME>`. Not a key of the
     /// file; relative paths in the file (`lab.curve_csv`) are resolved against its folder.
     #[serde(skip)]
@@ -803,58 +806,6 @@ impl Default for LoadingSection {
             brazilian_jaw_radius_ratio: None,
         }
     }
-}
-
-/// `[lab]`: the laboratory targets; every key is optional.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct LabSection {
-    /// Uniaxial compressive strength (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ucs_mpa: Option<f64>,
-    /// (Brazilian) tensile strength (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tensile_strength_mpa: Option<f64>,
-    /// Young's modulus (GPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub young_gpa: Option<f64>,
-    /// Poisson's ratio, in (−1, 0.5).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub poisson: Option<f64>,
-    /// Mohr–Coulomb cohesion (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cohesion_mpa: Option<f64>,
-    /// Mohr–Coulomb friction angle (degrees), in [0, 90).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction_angle_deg: Option<f64>,
-    /// Lab stress–strain curve, a two-column CSV; a relative path is relative to the folder of
-    /// the material file.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub curve_csv: Option<String>,
-}
-
-/// `[paper]`: the paper's own simulated values, same keys as `[lab]` without `curve_csv`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct PaperSection {
-    /// Uniaxial compressive strength (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub ucs_mpa: Option<f64>,
-    /// (Brazilian) tensile strength (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tensile_strength_mpa: Option<f64>,
-    /// Young's modulus (GPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub young_gpa: Option<f64>,
-    /// Poisson's ratio, in (−1, 0.5).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub poisson: Option<f64>,
-    /// Mohr–Coulomb cohesion (MPa).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cohesion_mpa: Option<f64>,
-    /// Mohr–Coulomb friction angle (degrees), in [0, 90).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction_angle_deg: Option<f64>,
 }
 
 /// Serde for `[minerals.<name>]` as an ordered `Vec<(name, section)>`: the map is read in the

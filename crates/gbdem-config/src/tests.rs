@@ -124,15 +124,15 @@ fn preset_parses_validates_and_converts() {
     assert_eq!(r.loading.relax_steps, 2000);
     assert_eq!(r.seed, 1);
 
-    assert_eq!(r.targets.ucs, Some(10.14 * 1e6));
-    assert_eq!(r.targets.tensile_strength, Some(0.29 * 1e6));
-    assert_eq!(r.targets.young, Some(2.56 * 1e9));
+    assert_eq!(r.targets.ucs_mpa, Some(10.14));
+    assert_eq!(r.targets.tensile_strength_mpa, Some(0.29));
+    assert_eq!(r.targets.young_gpa, Some(2.56));
     assert_eq!(r.targets.poisson, Some(0.271));
     assert_eq!(r.targets.friction_angle_deg, Some(25.0));
-    assert_eq!(r.targets.curve_csv, None);
+    assert_eq!(r.lab_curve, None);
     let paper = r.paper.as_ref().unwrap();
-    assert_eq!(paper.ucs, Some(9.91 * 1e6));
-    assert_eq!(paper.cohesion, Some(1.42 * 1e6));
+    assert_eq!(paper.ucs_mpa, Some(9.91));
+    assert_eq!(paper.cohesion_mpa, Some(1.42));
     assert_eq!(paper.friction_angle_deg, Some(23.0));
     assert_eq!(
         r.mineral_colors,
@@ -345,7 +345,7 @@ fn minimal_file_gets_the_defaults() {
     assert_eq!(r.loading.confinements, [1e6, 2e6, 4e6]);
     assert_eq!(r.mineral_colors, [Rgb::palette(0), Rgb::palette(1)]);
     assert_eq!(r.paper, None);
-    assert_eq!(r.targets, LabTargets::default());
+    assert_eq!(r.targets, LabValues::default());
 }
 
 // ---------------------------------------------------------------- type and key errors
@@ -750,6 +750,7 @@ fn other_checks() {
     );
     error(&["name=\"  \""], "name");
     error(&["lab.curve_csv=\"\""], "lab.curve_csv");
+    error(&["paper.curve_csv=\"x.csv\""], "paper.curve_csv");
 }
 
 // ---------------------------------------------------------------- overrides
@@ -987,14 +988,14 @@ fn curve_csv_is_relative_to_the_file() {
     assert!(e.contains("lab.curve_csv") && e.contains("line 2"), "{e}");
     let r = f.resolve().unwrap();
     let expected = std::path::absolute(sub_dir.join("curves/ucs.csv")).unwrap();
-    assert_eq!(r.targets.curve_csv.as_deref(), Some(expected.as_path()));
+    assert_eq!(r.lab_curve.as_deref(), Some(expected.as_path()));
     // the copy for a run folder points at the same file
     let run = dir.path().join("run");
     std::fs::create_dir_all(&run).unwrap();
     let copy = run.join("material.toml");
     std::fs::write(&copy, f.to_toml_string().unwrap()).unwrap();
     let r2 = MaterialFile::load(&copy).unwrap().resolve().unwrap();
-    assert_eq!(r2.targets.curve_csv, r.targets.curve_csv);
+    assert_eq!(r2.lab_curve, r.lab_curve);
 }
 
 #[test]

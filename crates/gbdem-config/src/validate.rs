@@ -29,7 +29,7 @@
 //!   friction angle in [0, 90), `curve_csv` not empty.
 
 use super::error::Issue;
-use super::schema::{BrazilianJawsKind, GrainSizingKind, MaterialFile, PaperSection, VesselSpec};
+use super::schema::{BrazilianJawsKind, GrainSizingKind, LabValues, MaterialFile, VesselSpec};
 use super::values::{parse_color, vessel_from_spec};
 
 /// Tolerance on the sum of the mineral fractions.
@@ -187,7 +187,7 @@ fn check_size(key: &str, v_mm: f64, d_max_mm: f64) -> Result<(), Issue> {
     Ok(())
 }
 
-fn check_targets(prefix: &str, t: &PaperSection) -> Result<(), Issue> {
+fn check_targets(prefix: &str, t: &LabValues) -> Result<(), Issue> {
     let key = |k: &str| format!("{prefix}.{k}");
     for (k, v) in [
         ("ucs_mpa", t.ucs_mpa),
@@ -461,17 +461,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
     }
 
     let lab = &f.lab;
-    check_targets(
-        "lab",
-        &PaperSection {
-            ucs_mpa: lab.ucs_mpa,
-            tensile_strength_mpa: lab.tensile_strength_mpa,
-            young_gpa: lab.young_gpa,
-            poisson: lab.poisson,
-            cohesion_mpa: lab.cohesion_mpa,
-            friction_angle_deg: lab.friction_angle_deg,
-        },
-    )?;
+    check_targets("lab", lab)?;
     if let Some(c) = &lab.curve_csv
         && c.trim().is_empty()
     {
@@ -482,6 +472,12 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
     }
     if let Some(paper) = &f.paper {
         check_targets("paper", paper)?;
+        if paper.curve_csv.is_some() {
+            return Err(Issue::new(
+                "paper.curve_csv",
+                "not a key of [paper]: a stress–strain curve is given as lab.curve_csv",
+            ));
+        }
     }
     Ok(())
 }

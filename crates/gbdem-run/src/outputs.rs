@@ -224,8 +224,7 @@ pub fn write_lab_outputs(
     )?;
     let lab = model
         .config
-        .targets
-        .curve_csv
+        .lab_curve
         .as_ref()
         .map(gbdem_output::table::read_xy)
         .transpose()?;

@@ -5,95 +5,9 @@
 
 use gbdem_analysis::stats::mean_std;
 use gbdem_config::ResolvedConfig;
+pub use gbdem_config::properties::{Needs, Property};
 
 use crate::summary::{RunSummary, TableRow};
-
-/// A Table-1 property.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Property {
-    /// Uniaxial compressive strength (MPa), `ucs_mpa` of the UCS runs.
-    Ucs,
-    /// Brazilian tensile strength (MPa), `tensile_strength_mpa` of the Brazilian runs.
-    TensileStrength,
-    /// Young's modulus, tangent at 50 % of the peak (GPa), `young_gpa` of the UCS runs.
-    Young,
-    /// Poisson's ratio (–), `poisson` of the UCS runs.
-    Poisson,
-    /// Cohesion (MPa) of the Mohr–Coulomb line through the triaxial peaks.
-    Cohesion,
-    /// Friction angle (degrees) of that line.
-    FrictionAngle,
-}
-
-/// The lab test a property needs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Needs {
-    /// UCS runs.
-    Ucs,
-    /// Brazilian runs.
-    Brazilian,
-    /// Triaxial runs at every confinement.
-    Triaxial,
-}
-
-impl Property {
-    /// All six, in Table-1 order.
-    pub const ALL: [Property; 6] = [
-        Property::Ucs,
-        Property::TensileStrength,
-        Property::Young,
-        Property::Poisson,
-        Property::Cohesion,
-        Property::FrictionAngle,
-    ];
-
-    /// The key (as in the material file's `[lab]` table and in calibration targets).
-    pub fn key(self) -> &'static str {
-        match self {
-            Property::Ucs => "ucs_mpa",
-            Property::TensileStrength => "tensile_strength_mpa",
-            Property::Young => "young_gpa",
-            Property::Poisson => "poisson",
-            Property::Cohesion => "cohesion_mpa",
-            Property::FrictionAngle => "friction_angle_deg",
-        }
-    }
-
-    /// The property from its key.
-    pub fn from_key(key: &str) -> Option<Property> {
-        Property::ALL.into_iter().find(|p| p.key() == key)
-    }
-
-    /// Table label with unit.
-    pub fn label(self) -> &'static str {
-        match self {
-            Property::Ucs => "UCS (MPa)",
-            Property::TensileStrength => "Tensile strength (MPa)",
-            Property::Young => "Elastic modulus E (GPa)",
-            Property::Poisson => "Poisson's ratio ν",
-            Property::Cohesion => "Cohesion c (MPa)",
-            Property::FrictionAngle => "Friction angle φ (°)",
-        }
-    }
-
-    /// Which test measures it.
-    pub fn needs(self) -> Needs {
-        match self {
-            Property::Ucs | Property::Young | Property::Poisson => Needs::Ucs,
-            Property::TensileStrength => Needs::Brazilian,
-            Property::Cohesion | Property::FrictionAngle => Needs::Triaxial,
-        }
-    }
-
-    /// Decimals used in tables.
-    pub fn decimals(self) -> usize {
-        match self {
-            Property::Poisson => 3,
-            Property::FrictionAngle => 1,
-            _ => 2,
-        }
-    }
-}
 
 /// The summaries of one set of lab tests at one parameter set.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -230,27 +144,6 @@ pub fn measure(runs: &LabRuns) -> Measured {
     out
 }
 
-impl Property {
-    /// The material's value of this property in its `[lab]` table (SI → table units), and in
-    /// its `[paper]` table.
-    fn references(self, config: &ResolvedConfig) -> (Option<f64>, Option<f64>) {
-        let t = &config.targets;
-        let p = config.paper.as_ref();
-        let (mpa, gpa) = (|v: f64| v * 1e-6, |v: f64| v * 1e-9);
-        match self {
-            Property::Ucs => (t.ucs.map(mpa), p.and_then(|p| p.ucs).map(mpa)),
-            Property::TensileStrength => (
-                t.tensile_strength.map(mpa),
-                p.and_then(|p| p.tensile_strength).map(mpa),
-            ),
-            Property::Young => (t.young.map(gpa), p.and_then(|p| p.young).map(gpa)),
-            Property::Poisson => (t.poisson, p.and_then(|p| p.poisson)),
-            Property::Cohesion => (t.cohesion.map(mpa), p.and_then(|p| p.cohesion).map(mpa)),
-            Property::FrictionAngle => (t.friction_angle_deg, p.and_then(|p| p.friction_angle_deg)),
-        }
-    }
-}
-
 /// The Table-1 comparison: each measured property against the material's lab and paper
 /// values, with the difference from the lab (%).
 pub fn table1_rows(measured: &Measured, config: &ResolvedConfig) -> Vec<TableRow> {
@@ -258,7 +151,8 @@ pub fn table1_rows(measured: &Measured, config: &ResolvedConfig) -> Vec<TableRow
         .into_iter()
         .map(|p| {
             let gbdem = Some(measured.get(p)).filter(|v| v.is_finite());
-            let (lab, paper) = p.references(config);
+            let lab = config.targets.get(p);
+            let paper = config.paper.as_ref().and_then(|t| t.get(p));
             let difference_pct = match (gbdem, lab) {
                 (Some(g), Some(l)) if l != 0.0 => Some((g - l) / l * 100.0),
                 _ => None,

@@ -185,7 +185,10 @@ young_gpa = {{ value = 3.0, weight = 2.0 }}
         let e = err("[[parameter]]\nkey = \"m.a\"\nmin = 2\nmax = 1\n[targets]\nucs_mpa = 1\n");
         assert!(e.contains("parameter[0].max"), "{e}");
         let e = err("[[parameter]]\nkey = \"m.a\"\nmin = 0.5\nmax = 2\n[targets]\nucs = 1\n");
-        assert!(e.starts_with("cal.toml: targets.ucs"), "{e}");
+        assert!(
+            e.starts_with("cal.toml: targets.ucs") && e.contains("expected one of ucs_mpa"),
+            "{e}"
+        );
         let e =
             err("[[parameter]]\nkey = \"m.a\"\nmin = 0.5\nmax = 2\n[targets]\npoisson = \"lab\"\n");
         assert!(e.contains("no lab.poisson"), "{e}");

@@ -204,16 +204,8 @@ enum TargetValue {
     Lab(String),
 }
 
-#[derive(Debug, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct TargetsFile {
-    ucs_mpa: Option<TargetFile>,
-    tensile_strength_mpa: Option<TargetFile>,
-    young_gpa: Option<TargetFile>,
-    poisson: Option<TargetFile>,
-    cohesion_mpa: Option<TargetFile>,
-    friction_angle_deg: Option<TargetFile>,
-}
+/// `[targets]`: a target per property, keyed by the property's key ([`Property::key`]).
+type TargetsFile = std::collections::BTreeMap<String, TargetFile>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -467,17 +459,19 @@ impl CalSpec {
                 "no targets: add a [targets] table (ucs_mpa, tensile_strength_mpa, young_gpa, poisson, cohesion_mpa, friction_angle_deg)",
             ));
         };
-        let entries = [
-            (Property::Ucs, &t.ucs_mpa),
-            (Property::TensileStrength, &t.tensile_strength_mpa),
-            (Property::Young, &t.young_gpa),
-            (Property::Poisson, &t.poisson),
-            (Property::Cohesion, &t.cohesion_mpa),
-            (Property::FrictionAngle, &t.friction_angle_deg),
-        ];
+        if let Some(k) = t.keys().find(|k| Property::from_key(k).is_none()) {
+            let known: Vec<&str> = Property::ALL.iter().map(|p| p.key()).collect();
+            return Err(StudyError::input(
+                o,
+                format!("targets.{k}"),
+                format!("not a property; expected one of {}", known.join(", ")),
+            ));
+        }
         let mut out = Vec::new();
-        for (prop, entry) in entries {
-            let Some(entry) = entry else { continue };
+        for prop in Property::ALL {
+            let Some(entry) = t.get(prop.key()) else {
+                continue;
+            };
             let key = format!("targets.{}", prop.key());
             let lab = |s: &str| -> Result<f64> {
                 if s != "lab" {
