@@ -53,22 +53,18 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
-/// An error about a key, before the file is known; [`Issue::in_file`] attaches it.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) struct Issue {
-    pub key: String,
-    pub message: String,
+/// An error about a key, before the file is known ([`InFile::in_file`] attaches it): the one
+/// key-error type of every parameter check ([`gbdem_units::KeyError`]).
+pub(crate) type Issue = gbdem_units::KeyError;
+
+/// Attach the file to a key error.
+pub(crate) trait InFile {
+    /// The error as a [`ConfigError`] of `file`.
+    fn in_file(self, file: &Path) -> ConfigError;
 }
 
-impl Issue {
-    pub(crate) fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-
-    pub(crate) fn in_file(self, file: &Path) -> ConfigError {
+impl InFile for Issue {
+    fn in_file(self, file: &Path) -> ConfigError {
         ConfigError::new(file, self.key, self.message)
     }
 }

@@ -49,6 +49,7 @@ mod tests;
 use std::path::{Path, PathBuf};
 
 pub use error::ConfigError;
+use error::InFile;
 pub use overrides::{Override, apply_overrides};
 pub use properties::{LabValues, Property};
 pub use resolve::{EngineConfig, LoadingConfig, ResolvedConfig, parse_color};

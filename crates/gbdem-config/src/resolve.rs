@@ -28,7 +28,7 @@ use gbdem_specimen::gbm::{
 use gbdem_specimen::grains::{CrystalSpread, GrainSizing, Tessellation};
 use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
 
-use super::error::{ConfigError, Issue};
+use super::error::{ConfigError, InFile, Issue};
 use super::schema::{
     BoundariesBetweenKind, BoundaryKind, BrazilianJawsKind, CrystalSpreadKind, GrainSizingKind,
     GrainsSection, IntraBondKind, JointKinematicsKind, JointNormalKind, LabValues, MaterialFile,
@@ -455,26 +455,15 @@ impl MaterialFile {
                 SizeDistributionKind::UniformNumber => SizeDistribution::UniformByNumber,
                 SizeDistributionKind::UniformVolume => SizeDistribution::UniformByVolume,
             },
-            porosity: g.porosity,
-            initial_radius_factor: g.initial_radius_factor,
-            expansion_stages: g.expansion_stages,
-            steps_per_stage: g.steps_per_stage,
-            equilibrium_ratio: g.equilibrium_ratio,
-            max_phase_steps: g.max_phase_steps,
-            isotropic_stress: g.isotropic_stress_mpa * MPA,
-            stress_tolerance: g.stress_tolerance,
-            min_contacts: g.min_contacts,
-            floater_rounds: g.floater_rounds,
-            floater_growth_cap: g.floater_growth_cap,
+            genesis: g.clone(),
             contact_emod: g
                 .contact_emod_gpa
-                .map_or_else(|| mean(&|m| m.linear.emod), |e| e * GPA),
+                .map_or_else(|| mean(&|m| m.linear.emod), |e| e.pa()),
             contact_kratio: g
                 .contact_kratio
                 .unwrap_or_else(|| mean(&|m| m.linear.kratio)),
             wall_emod: self.platens.emod_gpa * GPA,
             density: mean(&|m| m.density),
-            damping: g.damping,
         };
         let intra = match self.grains.bond_model.unwrap_or_default() {
             IntraBondKind::ParallelBond => IntraGrainModel::ParallelBond,
@@ -498,7 +487,7 @@ impl MaterialFile {
                 gap: self.grains.fj_gap_mm.unwrap_or(0.0) * MM,
             },
             grains,
-            install_gap: g.install_gap_mm * MM,
+            install_gap: g.install_gap_mm.m(),
             install_gap_ratio: g.install_gap_ratio,
             scatter,
             scatter_stiffness: sc.stiffness,

@@ -14,6 +14,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub use crate::properties::LabValues;
+pub use gbdem_specimen::GenesisParams;
 
 /// A whole material file: a rock model, its specimens, the genesis and test settings, and the
 /// lab targets.
@@ -31,7 +32,7 @@ pub struct MaterialFile {
     pub particles: ParticlesSection,
     /// `[genesis]`: packing genesis settings (all keys have defaults).
     #[serde(default)]
-    pub genesis: GenesisSection,
+    pub genesis: GenesisParams,
     /// `[grains]`: grain structure settings (all keys have defaults).
     #[serde(default)]
     pub grains: GrainsSection,
@@ -226,87 +227,6 @@ pub struct ParticlesSection {
     /// `"uniform-number"` (default) or `"uniform-volume"`; the paper does not say which.
     #[serde(default)]
     pub size_distribution: SizeDistributionKind,
-}
-
-/// `[genesis]`: the packing genesis (physics.md §7). The genesis contact modulus and stiffness
-/// ratio are `contact_emod_gpa` and `contact_kratio` when given, else the volume-fraction-
-/// weighted means over the minerals; the density is that mean; the wall modulus is
-/// `platens.emod_gpa`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct GenesisSection {
-    /// Cloud porosity: the drawn balls fill (1 − n) of the vessel at full radii (overlaps
-    /// ignored), in (0, 1); default 0.35 (PFC's material genesis). The grain scaling then sets
-    /// the final porosity.
-    pub porosity: f64,
-    /// Radius factor at placement, in (0, 1]; default 0.6.
-    pub initial_radius_factor: f64,
-    /// Radius-expansion stages; default 30.
-    pub expansion_stages: usize,
-    /// Steps cycled after each expansion stage; default 40.
-    pub steps_per_stage: u64,
-    /// PFC's average mechanical ratio below which a solve counts as in equilibrium; default
-    /// 0.008 (PFC's material genesis).
-    pub equilibrium_ratio: f64,
-    /// Safety net: the most steps of one stress installation; a genesis that needs more is
-    /// reported with `genesis.converged = false` and a warning; default 20000.
-    pub max_phase_steps: u64,
-    /// Isotropic (locked-in) stress installed by grain scaling with the vessel walls fixed
-    /// (MPa); default 0.1.
-    pub isotropic_stress_mpa: f64,
-    /// Relative tolerance on the mean wall stress; default 0.05.
-    pub stress_tolerance: f64,
-    /// Contacts a particle needs not to be a floater; default 3.
-    pub min_contacts: u32,
-    /// Largest number of floater rounds after the stress installation (floaters also grow
-    /// between the grain scalings); default 10.
-    pub floater_rounds: usize,
-    /// Largest total radius growth factor of a floater, ≥ 1; default 1.25.
-    pub floater_growth_cap: f64,
-    /// Local damping during genesis, in [0, 1); default 0.7.
-    pub damping: f64,
-    /// Contacts with a gap up to this are cemented (mm), at most `particles.diameter_max_mm`; default 0.
-    pub install_gap_mm: f64,
-    /// Contacts with a gap up to this ratio × the smaller radius of the pair are cemented
-    /// (the installation gap read as a ratio; PFC's flat-jointed material uses one), in
-    /// [0, 1]; only one of `install_gap_mm` and this may be non-zero; default 0.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub install_gap_ratio: f64,
-    /// Linear contact modulus during genesis (GPa); default: the volume-fraction-weighted
-    /// mean of the minerals' `emod_gpa`. Fixing it keeps the packing the same while the
-    /// minerals' moduli change (`gbdem calibrate` does so).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub contact_emod_gpa: Option<f64>,
-    /// Normal-to-shear stiffness ratio during genesis; default: the volume-fraction-weighted
-    /// mean of the minerals' `kratio`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub contact_kratio: Option<f64>,
-    /// Seed of every random choice of the genesis and the grain structure; default 1.
-    pub seed: u64,
-}
-
-impl Default for GenesisSection {
-    fn default() -> Self {
-        Self {
-            porosity: 0.35,
-            initial_radius_factor: 0.6,
-            expansion_stages: 30,
-            steps_per_stage: 40,
-            equilibrium_ratio: 0.008,
-            max_phase_steps: 20000,
-            isotropic_stress_mpa: 0.1,
-            stress_tolerance: 0.05,
-            min_contacts: 3,
-            floater_rounds: 10,
-            floater_growth_cap: 1.25,
-            damping: 0.7,
-            install_gap_mm: 0.0,
-            install_gap_ratio: 0.0,
-            contact_emod_gpa: None,
-            contact_kratio: None,
-            seed: 1,
-        }
-    }
 }
 
 /// How grains are sized (`grains.sizing` key).
@@ -851,9 +771,4 @@ mod ordered_minerals {
         }
         d.deserialize_map(V)
     }
-}
-
-/// Whether a number is exactly zero (serde: leave default-zero keys out of written files).
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
 }

@@ -97,7 +97,7 @@ fn preset_parses_validates_and_converts() {
     assert_eq!(r.platen, LinearMaterial::new(1.5e9, 1.0, 0.0));
     assert_eq!(r.packing.diameter_min, 0.96 * 1e-3);
     assert_eq!(r.packing.diameter_max, 1.92 * 1e-3);
-    assert_eq!(r.packing.isotropic_stress, 0.1 * 1e6);
+    assert_eq!(r.packing.genesis.isotropic_stress_mpa.pa(), 0.1 * 1e6);
     assert_eq!(r.packing.wall_emod, 1.5e9);
     let w = [0.384, 0.165, 0.419, 0.032];
     let emod = [0.8e9, 0.9e9, 1.1e9, 1.3e9];
@@ -177,7 +177,15 @@ fn the_calibrated_preset_keeps_the_papers_geometry() {
             paper.quick_brazilian_disc
         )
     );
-    assert_eq!(lab.packing, paper.packing);
+    // mudstone-lab pins the genesis contact modulus and ratio (`gbdem calibrate` scales the
+    // minerals' moduli) at the values that mudstone's mineral means give: the same packing
+    let pinned = |mut p: gbdem_specimen::PackingParams| {
+        assert!(p.contact_emod > 0.0 && p.contact_kratio > 0.0);
+        p.genesis.contact_emod_gpa = None;
+        p.genesis.contact_kratio = None;
+        p
+    };
+    assert_eq!(pinned(lab.packing.clone()), pinned(paper.packing.clone()));
     assert_eq!(lab.loading, paper.loading);
     assert_eq!(lab.targets, paper.targets);
     assert_eq!(lab.seed, paper.seed);
@@ -333,8 +341,8 @@ fn minimal_file_gets_the_defaults() {
             height: 40.0 * 1e-3
         }
     );
-    assert_eq!(r.packing.porosity, 0.35);
-    assert_eq!(r.packing.expansion_stages, 30);
+    assert_eq!(r.packing.genesis.porosity, 0.35);
+    assert_eq!(r.packing.genesis.expansion_stages, 30);
     assert_eq!(r.packing.density, 0.25 * 2000.0 + 0.75 * 3000.0);
     assert_eq!(r.packing.contact_emod, 0.25 * 1e9 + 0.75 * 2e9);
     assert_eq!(r.gbm.minerals[0].linear.fric, 30f64.to_radians().tan());

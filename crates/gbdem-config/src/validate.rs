@@ -28,6 +28,8 @@
 //! * `lab` and `paper`: strengths and moduli > 0, cohesion ≥ 0, Poisson's ratio in (−1, 0.5),
 //!   friction angle in [0, 90), `curve_csv` not empty.
 
+use gbdem_units::{Bound, at_least_one, check as check_range, non_negative, positive};
+
 use super::error::Issue;
 use super::schema::{BrazilianJawsKind, GrainSizingKind, LabValues, MaterialFile, VesselSpec};
 use super::values::{parse_color, vessel_from_spec};
@@ -35,95 +37,8 @@ use super::values::{parse_color, vessel_from_spec};
 /// Tolerance on the sum of the mineral fractions.
 pub const FRACTION_SUM_TOLERANCE: f64 = 1e-3;
 
-/// The largest modulus (GPa) any key accepts (diamond: about 1,000).
-pub const MAX_GPA: f64 = 1.0e4;
-/// The largest stress or strength (MPa) any key accepts.
-pub const MAX_MPA: f64 = 1.0e6;
-/// The largest length (mm) any key accepts (100 m).
-pub const MAX_MM: f64 = 1.0e5;
-/// The largest speed (m/s) any key accepts.
-pub const MAX_M_S: f64 = 1.0e3;
-
 /// The smallest specimen dimension in ball diameters (`particles.diameter_max_mm`).
 pub const MIN_SPECIMEN_DIAMETERS: f64 = 3.0;
-
-/// Interval bound: value and whether it is included.
-#[derive(Clone, Copy)]
-enum Bound {
-    Open(f64),
-    Closed(f64),
-    None,
-}
-
-/// The largest value a key may take, from the unit in its name: [`MAX_GPA`] for `_gpa`,
-/// [`MAX_MPA`] for `_mpa`, [`MAX_MM`] for `_mm`, [`MAX_M_S`] for `_m_s`.
-fn unit_cap(key: &str) -> Option<f64> {
-    [
-        ("_gpa", MAX_GPA),
-        ("_mpa", MAX_MPA),
-        ("_mm", MAX_MM),
-        ("_m_s", MAX_M_S),
-    ]
-    .into_iter()
-    .find(|(suffix, _)| key.ends_with(suffix))
-    .map(|(_, cap)| cap)
-}
-
-fn check_range(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), Issue> {
-    check_bounds(key, v, lo, hi)?;
-    // an open upper end still gets the cap of the key's unit, so that no value overflows when
-    // converted to SI or multiplied inside the engine
-    match (hi, unit_cap(key)) {
-        (Bound::None, Some(cap)) if v > cap => Err(Issue::new(
-            key,
-            format!("expected a number ≤ {cap} (the largest this unit accepts), got {v}"),
-        )),
-        _ => Ok(()),
-    }
-}
-
-fn check_bounds(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), Issue> {
-    let lo_ok = match lo {
-        Bound::Open(a) => v > a,
-        Bound::Closed(a) => v >= a,
-        Bound::None => true,
-    };
-    let hi_ok = match hi {
-        Bound::Open(b) => v < b,
-        Bound::Closed(b) => v <= b,
-        Bound::None => true,
-    };
-    if v.is_finite() && lo_ok && hi_ok {
-        return Ok(());
-    }
-    let expected = match (lo, hi) {
-        (Bound::Open(a), Bound::None) => format!("a number > {a}"),
-        (Bound::Closed(a), Bound::None) => format!("a number ≥ {a}"),
-        (Bound::None, Bound::None) => "a finite number".to_string(),
-        (lo, hi) => {
-            let (l, a) = match lo {
-                Bound::Open(a) => ("(", a.to_string()),
-                Bound::Closed(a) => ("[", a.to_string()),
-                Bound::None => ("(", "−∞".to_string()),
-            };
-            let (r, b) = match hi {
-                Bound::Open(b) => (")", b.to_string()),
-                Bound::Closed(b) => ("]", b.to_string()),
-                Bound::None => (")", "∞".to_string()),
-            };
-            format!("a number in {l}{a}, {b}{r}")
-        }
-    };
-    Err(Issue::new(key, format!("expected {expected}, got {v}")))
-}
-
-fn positive(key: &str, v: f64) -> Result<(), Issue> {
-    check_range(key, v, Bound::Open(0.0), Bound::None)
-}
-
-fn non_negative(key: &str, v: f64) -> Result<(), Issue> {
-    check_range(key, v, Bound::Closed(0.0), Bound::None)
-}
 
 fn angle(key: &str, v: f64) -> Result<(), Issue> {
     check_range(key, v, Bound::Closed(0.0), Bound::Open(90.0))
@@ -143,14 +58,6 @@ fn at_most_diameter(key: &str, v_mm: f64, d_max_mm: f64) -> Result<(), Issue> {
         key,
         format!("expected at most particles.diameter_max_mm = {d_max_mm}, got {v_mm}"),
     ))
-}
-
-fn at_least_one(key: &str, v: u64) -> Result<(), Issue> {
-    if v >= 1 {
-        Ok(())
-    } else {
-        Err(Issue::new(key, "expected a whole number ≥ 1, got 0"))
-    }
 }
 
 /// Check one specimen: the dimension keys of its shape (through [`vessel_from_spec`]) and its
@@ -246,59 +153,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
         check_size(&key, v, d_max)?;
     }
 
-    let g = &f.genesis;
-    check_range(
-        "genesis.porosity",
-        g.porosity,
-        Bound::Open(0.0),
-        Bound::Open(1.0),
-    )?;
-    check_range(
-        "genesis.initial_radius_factor",
-        g.initial_radius_factor,
-        Bound::Open(0.0),
-        Bound::Closed(1.0),
-    )?;
-    at_least_one("genesis.expansion_stages", g.expansion_stages as u64)?;
-    at_least_one("genesis.max_phase_steps", g.max_phase_steps)?;
-    positive("genesis.equilibrium_ratio", g.equilibrium_ratio)?;
-    non_negative("genesis.isotropic_stress_mpa", g.isotropic_stress_mpa)?;
-    positive("genesis.stress_tolerance", g.stress_tolerance)?;
-    check_range(
-        "genesis.floater_growth_cap",
-        g.floater_growth_cap,
-        Bound::Closed(1.0),
-        Bound::None,
-    )?;
-    check_range(
-        "genesis.damping",
-        g.damping,
-        Bound::Closed(0.0),
-        Bound::Open(1.0),
-    )?;
-    non_negative("genesis.install_gap_mm", g.install_gap_mm)?;
-    at_most_diameter("genesis.install_gap_mm", g.install_gap_mm, d_max)?;
-    check_range(
-        "genesis.install_gap_ratio",
-        g.install_gap_ratio,
-        Bound::Closed(0.0),
-        Bound::Closed(1.0),
-    )?;
-    if g.install_gap_ratio > 0.0 && g.install_gap_mm > 0.0 {
-        return Err(Issue::new(
-            "genesis.install_gap_ratio",
-            "give the installation gap either as genesis.install_gap_mm or as \
-             genesis.install_gap_ratio, not both"
-                .to_string(),
-        ));
-    }
-    at_least_one("genesis.steps_per_stage", g.steps_per_stage)?;
-    if let Some(e) = g.contact_emod_gpa {
-        positive("genesis.contact_emod_gpa", e)?;
-    }
-    if let Some(k) = g.contact_kratio {
-        positive("genesis.contact_kratio", k)?;
-    }
+    f.genesis.validate(d_max)?;
 
     if f.grains.sizing == GrainSizingKind::Count {
         match f.grains.count {

@@ -159,7 +159,7 @@ fn wave_speeds(
         .ok()
         .map(|s| s.porosity)
         .filter(|p| !p.is_nan())
-        .unwrap_or(gbdem_specimen::PackingParams::default().porosity);
+        .unwrap_or(gbdem_specimen::GenesisParams::default().porosity);
     let density = mass / solid * (1.0 - porosity);
     let fallback_e: f64 = model
         .config

@@ -47,7 +47,7 @@ pub fn bench_world(particles: usize, model: BenchModel, seed: u64) -> Result<Wor
         ..PackingParams::default()
     };
     let mean_volume = params.mean_particle_volume();
-    let side = (particles as f64 * mean_volume / (1.0 - params.porosity)).cbrt();
+    let side = (particles as f64 * mean_volume / (1.0 - params.genesis.porosity)).cbrt();
     let vessel = Vessel::Prism {
         width: side,
         depth: side,

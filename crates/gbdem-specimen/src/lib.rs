@@ -14,6 +14,8 @@ pub mod specimen;
 pub mod vessel;
 
 pub use error::SpecimenError;
-pub use packing::{GenesisSummary, PackingParams, PackingReport, SizeDistribution, make_packing};
+pub use packing::{
+    GenesisParams, GenesisSummary, PackingParams, PackingReport, SizeDistribution, make_packing,
+};
 pub use specimen::{EngineSettings, Specimen, make_specimen};
 pub use vessel::{BrazilianJaws, Vessel};

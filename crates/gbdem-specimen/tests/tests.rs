@@ -8,7 +8,9 @@ use gbdem_specimen::gbm::{
     Scatter,
 };
 use gbdem_specimen::grains::{GrainSizing, Tessellation};
-use gbdem_specimen::{EngineSettings, PackingParams, Specimen, Vessel, make_specimen};
+use gbdem_specimen::{
+    EngineSettings, GenesisParams, PackingParams, Specimen, Vessel, make_specimen,
+};
 
 fn model(scatter: Scatter, boundary: BoundaryModel) -> GbmModel {
     let mineral = |name: &str, fraction: f64, size_mm: f64, emod_gpa: f64, ten: f64| MineralModel {
@@ -77,7 +79,10 @@ fn specimen(m: &GbmModel, threads: usize) -> Specimen {
         height: 9e-3,
     };
     let packing = PackingParams {
-        max_phase_steps: 800,
+        genesis: GenesisParams {
+            max_phase_steps: 800,
+            ..GenesisParams::default()
+        },
         ..PackingParams::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -411,7 +416,7 @@ fn genesis_converges_on_stress_and_ratio_and_reports_a_spent_budget() {
     );
     assert!((rep.locked_in_stress - mean).abs() <= 1e-9 * mean);
     let ratio = world.mechanical_ratio();
-    assert!(ratio < params.equilibrium_ratio, "ratio {ratio}");
+    assert!(ratio < params.genesis.equilibrium_ratio, "ratio {ratio}");
     assert_eq!(ratio, rep.mechanical_ratio);
     let floaters = world.contact_counts().iter().filter(|&&c| c < 3).count();
     assert_eq!(floaters, rep.floaters);
@@ -422,11 +427,14 @@ fn genesis_converges_on_stress_and_ratio_and_reports_a_spent_budget() {
     assert!((0.32..=0.40).contains(&bulk.porosity), "{bulk:?}");
     // every phase is in the step count
     assert_eq!(rep.steps, rep.phase_steps.iter().map(|p| p.1).sum::<u64>());
-    assert!(rep.steps < params.max_phase_steps);
+    assert!(rep.steps < params.genesis.max_phase_steps);
 
     let tight = PackingParams {
-        max_phase_steps: 100,
-        floater_rounds: 0,
+        genesis: GenesisParams {
+            max_phase_steps: 100,
+            floater_rounds: 0,
+            ..GenesisParams::default()
+        },
         ..PackingParams::default()
     };
     let (_, rep) = gbdem_specimen::make_packing(&vessel, &tight, 3).unwrap();
@@ -439,14 +447,17 @@ fn genesis_converges_on_stress_and_ratio_and_reports_a_spent_budget() {
 #[test]
 fn genesis_without_stress_solves_to_equilibrium_only() {
     let params = PackingParams {
-        isotropic_stress: 0.0,
-        floater_rounds: 0,
+        genesis: GenesisParams {
+            isotropic_stress_mpa: gbdem_units::Mpa(0.0),
+            floater_rounds: 0,
+            ..GenesisParams::default()
+        },
         ..PackingParams::default()
     };
     let (world, rep) = gbdem_specimen::make_packing(&cube(), &params, 3).unwrap();
     assert!(rep.converged, "{rep:?}");
     assert_eq!(rep.radius_scale, 1.0);
-    assert!(world.mechanical_ratio() < params.equilibrium_ratio);
+    assert!(world.mechanical_ratio() < params.genesis.equilibrium_ratio);
 }
 
 /// `joint_normal = "global"` (PFC's smooth-joint default): every joint gets the one normal of

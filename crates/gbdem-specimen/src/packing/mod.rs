@@ -22,7 +22,10 @@
 //! bulk, away from the walls ([`bulk`]).
 
 pub mod bulk;
+mod genesis;
 pub mod scaling;
+
+pub use genesis::GenesisParams;
 
 use gbdem_engine::detection::grid::CellGrid;
 use gbdem_engine::{
@@ -55,29 +58,8 @@ pub struct PackingParams {
     pub diameter_max: f64,
     /// Diameter distribution.
     pub distribution: SizeDistribution,
-    /// Target porosity n of the placement at full radii (dimensionless).
-    pub porosity: f64,
-    /// Radius factor at placement (radii then expand to 1).
-    pub initial_radius_factor: f64,
-    /// Number of radius-expansion stages.
-    pub expansion_stages: usize,
-    /// Steps cycled after each expansion stage.
-    pub steps_per_stage: u64,
-    /// Mechanical ratio below which a solve counts as in equilibrium.
-    pub equilibrium_ratio: f64,
-    /// Safety net: the most steps of one stress-installation phase (a phase that needs more
-    /// ends unconverged).
-    pub max_phase_steps: u64,
-    /// Target isotropic stress σ₀ (Pa, compression positive).
-    pub isotropic_stress: f64,
-    /// Relative tolerance on the mean wall stress.
-    pub stress_tolerance: f64,
-    /// Minimum contact count N_f of a non-floating particle.
-    pub min_contacts: u32,
-    /// Largest number of floater-elimination rounds.
-    pub floater_rounds: usize,
-    /// Largest factor by which floater elimination may grow a particle's radius in total.
-    pub floater_growth_cap: f64,
+    /// The `[genesis]` settings (porosity, stages, stress installation, floaters, damping).
+    pub genesis: GenesisParams,
     /// Contact modulus E* of the (frictionless) genesis contacts (Pa).
     pub contact_emod: f64,
     /// Stiffness ratio κ* of the genesis contacts.
@@ -86,8 +68,6 @@ pub struct PackingParams {
     pub wall_emod: f64,
     /// Particle density during genesis (kg/m³).
     pub density: f64,
-    /// Local damping during genesis.
-    pub damping: f64,
 }
 
 impl Default for PackingParams {
@@ -96,22 +76,11 @@ impl Default for PackingParams {
             diameter_min: 0.96e-3,
             diameter_max: 1.92e-3,
             distribution: SizeDistribution::UniformByNumber,
-            porosity: 0.35,
-            initial_radius_factor: 0.6,
-            expansion_stages: 30,
-            steps_per_stage: 40,
-            equilibrium_ratio: 8e-3,
-            max_phase_steps: 20_000,
-            isotropic_stress: 0.1e6,
-            stress_tolerance: 0.05,
-            min_contacts: 3,
-            floater_rounds: 10,
-            floater_growth_cap: 1.25,
+            genesis: GenesisParams::default(),
             contact_emod: 1.0e9,
             contact_kratio: 2.0,
             wall_emod: 1.0e9,
             density: 2650.0,
-            damping: 0.7,
         }
     }
 }
@@ -142,7 +111,7 @@ impl PackingParams {
 
     /// Expected particle count in `vessel`: (1 − porosity) · V / mean particle volume.
     pub fn expected_particle_count(&self, vessel: &Vessel) -> f64 {
-        (1.0 - self.porosity) * vessel.volume() / self.mean_particle_volume()
+        (1.0 - self.genesis.porosity) * vessel.volume() / self.mean_particle_volume()
     }
 
     /// Check the parameters against the vessel.
@@ -163,12 +132,10 @@ impl PackingParams {
                 ),
             );
         }
-        if !(self.porosity > 0.0 && self.porosity < 1.0) {
-            return bad(
-                "genesis.porosity",
-                format!("must lie in (0, 1), got {}", self.porosity),
-            );
-        }
+        // the installation gap is bounded by the material file's diameter, checked there
+        self.genesis
+            .validate(f64::INFINITY)
+            .map_err(|e| SpecimenError::invalid(&e.key, e.message))?;
         if vessel.min_dimension() < 3.0 * self.diameter_max {
             return bad(
                 "vessel",
@@ -177,18 +144,6 @@ impl PackingParams {
                     vessel.min_dimension() * 1e3,
                     self.diameter_max * 1e3
                 ),
-            );
-        }
-        if !(self.initial_radius_factor > 0.0 && self.initial_radius_factor <= 1.0) {
-            return bad(
-                "genesis.initial_radius_factor",
-                format!("must lie in (0, 1], got {}", self.initial_radius_factor),
-            );
-        }
-        if !(self.isotropic_stress >= 0.0) {
-            return bad(
-                "genesis.isotropic_stress_mpa",
-                format!("must be ≥ 0, got {} Pa", self.isotropic_stress),
             );
         }
         if !(self.contact_emod > 0.0) || !(self.wall_emod > 0.0) || !(self.density > 0.0) {
@@ -312,7 +267,7 @@ pub fn make_packing(
 ) -> Result<(World, PackingReport), SpecimenError> {
     params.validate(vessel)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let target = (1.0 - params.porosity) * vessel.volume();
+    let target = (1.0 - params.genesis.porosity) * vessel.volume();
     let diameters = draw_diameters(params, target, &mut rng);
     if diameters.len() > MAX_PARTICLES {
         return Err(SpecimenError::invalid(
@@ -320,7 +275,7 @@ pub fn make_packing(
             format!("{} particles are too many", diameters.len()),
         ));
     }
-    let s0 = params.initial_radius_factor;
+    let s0 = params.genesis.initial_radius_factor;
     let mut centres = Vec::with_capacity(diameters.len());
     for d in &diameters {
         centres.push(random_centre(vessel, 0.5 * d * s0, &mut rng));
@@ -338,7 +293,7 @@ pub fn make_packing(
         timestep: TimeStepMode::Auto {
             safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY,
         },
-        local_damping: params.damping,
+        local_damping: params.genesis.damping,
         skin: 0.1 * params.diameter_min,
         ..StepParams::default()
     };
@@ -354,14 +309,14 @@ pub fn make_packing(
     let mut phases: Vec<(String, u64)> = Vec::new();
 
     // radius expansion
-    for stage in 1..=params.expansion_stages.max(1) {
-        let s = s0 + (1.0 - s0) * stage as f64 / params.expansion_stages.max(1) as f64;
+    for stage in 1..=params.genesis.expansion_stages.max(1) {
+        let s = s0 + (1.0 - s0) * stage as f64 / params.genesis.expansion_stages.max(1) as f64;
         set_radii(&mut world, &full, s);
-        world.run(params.steps_per_stage)?;
+        world.run(params.genesis.steps_per_stage)?;
     }
     phases.push((
         "expansion".into(),
-        params.steps_per_stage * params.expansion_stages.max(1) as u64,
+        params.genesis.steps_per_stage * params.genesis.expansion_stages.max(1) as u64,
     ));
 
     // isotropic stress by grain scaling, frictionless, walls fixed; the floaters of each
@@ -369,23 +324,26 @@ pub fn make_packing(
     // skin each time (so they do not force a rebuild every scaling)
     let step_growth = FLOATER_STEP_GROWTH_SKINS * world.params.skin;
     let install = |world: &mut World, radius_scale: f64| {
-        if params.isotropic_stress > 0.0 {
+        if params.genesis.isotropic_stress_mpa.pa() > 0.0 {
             let mut between = |w: &mut World, scale: f64| {
-                let f = count_floaters(w, params.min_contacts);
+                let f = count_floaters(w, params.genesis.min_contacts);
                 grow_floaters(w, &f, &full, radius_scale * scale, step_growth, params);
             };
             scaling::scale_to_stress(
                 world,
                 vessel,
-                params.isotropic_stress,
-                params.stress_tolerance,
-                params.equilibrium_ratio,
-                params.max_phase_steps,
+                params.genesis.isotropic_stress_mpa.pa(),
+                params.genesis.stress_tolerance,
+                params.genesis.equilibrium_ratio,
+                params.genesis.max_phase_steps,
                 &mut between,
             )
         } else {
-            let (steps, calm) =
-                scaling::solve(world, params.equilibrium_ratio, params.max_phase_steps)?;
+            let (steps, calm) = scaling::solve(
+                world,
+                params.genesis.equilibrium_ratio,
+                params.genesis.max_phase_steps,
+            )?;
             Ok(scaling::ScalingOutcome {
                 steps,
                 converged: calm,
@@ -398,8 +356,8 @@ pub fn make_packing(
     phases.push(("isotropic stress".into(), outcome.steps));
 
     // floater elimination, each round followed by the stress installation again
-    let mut floaters = count_floaters(&world, params.min_contacts);
-    for _ in 0..params.floater_rounds {
+    let mut floaters = count_floaters(&world, params.genesis.min_contacts);
+    for _ in 0..params.genesis.floater_rounds {
         if floaters.is_empty() {
             break;
         }
@@ -414,7 +372,7 @@ pub fn make_packing(
         outcome = install(&mut world, radius_scale)?;
         radius_scale *= outcome.scale;
         phases.push((format!("floaters ({})", floaters.len()), outcome.steps));
-        floaters = count_floaters(&world, params.min_contacts);
+        floaters = count_floaters(&world, params.genesis.min_contacts);
     }
     for v in world
         .particles
@@ -483,9 +441,9 @@ fn grow_floaters(
     let p = &world.particles;
     let grid = CellGrid::build(
         &p.pos,
-        2.0 * params.diameter_max * params.floater_growth_cap,
+        2.0 * params.diameter_max * params.genesis.floater_growth_cap,
     );
-    let k = params.min_contacts.max(1) as usize;
+    let k = params.genesis.min_contacts.max(1) as usize;
     let mut new_radius = Vec::with_capacity(floaters.len());
     for &i in floaters {
         let xi = p.pos[i];
@@ -503,7 +461,7 @@ fn grow_floaters(
         }
         gaps.sort_by(f64::total_cmp);
         // a floater grown to its cap in an earlier round may lie above it after a scaling
-        let cap = (full[i] * radius_scale * params.floater_growth_cap).max(p.radius[i]);
+        let cap = (full[i] * radius_scale * params.genesis.floater_growth_cap).max(p.radius[i]);
         let need = gaps.get(k - 1).copied().unwrap_or(cap) * (1.0 + 1e-3);
         let r = need.min(p.radius[i] + max_increment);
         new_radius.push((i, r.clamp(p.radius[i], cap)));
