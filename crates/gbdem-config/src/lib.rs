@@ -52,7 +52,7 @@ pub use error::ConfigError;
 use error::InFile;
 pub use overrides::{Override, apply_overrides};
 pub use properties::{LabValues, Property};
-pub use resolve::{EngineConfig, LoadingConfig, ResolvedConfig, parse_color};
+pub use resolve::{ResolvedConfig, parse_color};
 pub use schema::MaterialFile;
 
 /// Built-in presets: (name, TOML text).

@@ -26,13 +26,13 @@ use gbdem_specimen::gbm::{
     JointStiffnessRule, MineralModel, Scatter,
 };
 use gbdem_specimen::grains::{CrystalSpread, GrainSizing, Tessellation};
-use gbdem_specimen::{PackingParams, SizeDistribution, SpecimenError, Vessel};
+use gbdem_specimen::{EngineSettings, PackingParams, SizeDistribution, SpecimenError, Vessel};
 
 use super::error::{ConfigError, InFile, Issue};
 use super::schema::{
-    BoundariesBetweenKind, BoundaryKind, BrazilianJawsKind, CrystalSpreadKind, GrainSizingKind,
-    GrainsSection, IntraBondKind, JointKinematicsKind, JointNormalKind, LabValues, MaterialFile,
-    ScatterKind, SizeDistributionKind, SpeedAppliesTo, StiffnessRuleKind, TessellationKind,
+    BoundariesBetweenKind, BoundaryKind, CrystalSpreadKind, GrainSizingKind, GrainsSection,
+    IntraBondKind, JointKinematicsKind, JointNormalKind, LabValues, LoadingSection, MaterialFile,
+    ScatterKind, SizeDistributionKind, StiffnessRuleKind, TessellationKind,
 };
 pub use super::values::parse_color;
 use super::values::vessel_from_spec;
@@ -41,45 +41,6 @@ use gbdem_output::plot::Rgb;
 const MM: f64 = 1e-3;
 const MPA: f64 = 1e6;
 const GPA: f64 = 1e9;
-
-/// Curved Brazilian jaws: jaw radius over disc radius when the file does not say (ISRM).
-pub const DEFAULT_JAW_RADIUS_RATIO: f64 = 1.5;
-
-/// Engine settings of the lab tests (SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EngineConfig {
-    /// Local damping α.
-    pub damping: f64,
-    /// Time-step safety factor f of Δt = f · min √(m/k).
-    pub timestep_safety: f64,
-    /// Neighbour-list skin (m).
-    pub skin: f64,
-}
-
-/// Loading of the lab tests (SI).
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoadingConfig {
-    /// Speed of each platen (m/s), after applying `loading.speed_applies_to`.
-    pub platen_speed: f64,
-    /// A test stops once the stress has fallen below this fraction of the peak.
-    pub post_peak_fraction: f64,
-    /// A test stops at this axial strain at the latest.
-    pub max_axial_strain: f64,
-    /// Strain window of the triaxial plateau rule (0: off).
-    pub triaxial_plateau_strain: f64,
-    /// Relative peak rise that counts as a plateau.
-    pub triaxial_plateau_rise: f64,
-    /// Confining stresses of the triaxial series (Pa, compression positive).
-    pub confinements: Vec<f64>,
-    /// Relaxation factor α of the confining servo.
-    pub servo_alpha: f64,
-    /// Steps between two history records.
-    pub history_interval: u64,
-    /// Relaxation steps before loading.
-    pub relax_steps: u64,
-    /// The Brazilian test's platens.
-    pub brazilian_jaws: gbdem_specimen::BrazilianJaws,
-}
 
 /// A material file converted into the SI types of the library crates.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,10 +67,10 @@ pub struct ResolvedConfig {
     pub gbm: GbmModel,
     /// Ball–wall (platen and vessel wall) contact material.
     pub platen: LinearMaterial,
-    /// Engine settings of the tests.
-    pub engine: EngineConfig,
-    /// Loading of the tests.
-    pub loading: LoadingConfig,
+    /// Engine settings of the tests (`[engine]`).
+    pub engine: EngineSettings,
+    /// Loading of the tests (`[loading]`).
+    pub loading: LoadingSection,
     /// The lab values (`[lab]`, in the units of their keys).
     pub targets: LabValues,
     /// `lab.curve_csv` as an absolute path, read once to check it.
@@ -504,29 +465,6 @@ impl MaterialFile {
             packing.validate(v).map_err(specimen_issue)?;
         }
 
-        let l = &self.loading;
-        let loading = LoadingConfig {
-            platen_speed: match l.speed_applies_to {
-                SpeedAppliesTo::EachPlaten => l.platen_speed_m_s,
-                SpeedAppliesTo::Total => 0.5 * l.platen_speed_m_s,
-            },
-            post_peak_fraction: l.post_peak_fraction,
-            max_axial_strain: l.max_axial_strain,
-            triaxial_plateau_strain: l.triaxial_plateau_strain,
-            triaxial_plateau_rise: l.triaxial_plateau_rise,
-            confinements: l.confinement_mpa.iter().map(|c| c * MPA).collect(),
-            servo_alpha: l.servo_alpha,
-            history_interval: l.history_interval_steps,
-            relax_steps: l.relax_steps,
-            brazilian_jaws: match l.brazilian_jaws {
-                BrazilianJawsKind::Flat => gbdem_specimen::BrazilianJaws::Flat,
-                BrazilianJawsKind::Curved => gbdem_specimen::BrazilianJaws::Curved {
-                    radius_ratio: l
-                        .brazilian_jaw_radius_ratio
-                        .unwrap_or(DEFAULT_JAW_RADIUS_RATIO),
-                },
-            },
-        };
         let mineral_colors = self
             .minerals
             .iter()
@@ -555,12 +493,8 @@ impl MaterialFile {
                 self.platens.kratio,
                 self.platens.fric,
             ),
-            engine: EngineConfig {
-                damping: self.engine.damping,
-                timestep_safety: self.engine.timestep_safety,
-                skin: self.engine.skin_mm * MM,
-            },
-            loading,
+            engine: self.engine,
+            loading: self.loading.clone(),
             targets: self.lab.clone(),
             lab_curve: resolve_curve_path(&self.origin, &self.lab)?,
             paper: self.paper.clone(),

@@ -14,7 +14,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub use crate::properties::LabValues;
-pub use gbdem_specimen::GenesisParams;
+pub use gbdem_specimen::{EngineSettings, GenesisParams};
 
 /// A whole material file: a rock model, its specimens, the genesis and test settings, and the
 /// lab targets.
@@ -51,7 +51,7 @@ pub struct MaterialFile {
     pub platens: PlatensSection,
     /// `[engine]`: time stepping and detection (all keys have defaults).
     #[serde(default)]
-    pub engine: EngineSection,
+    pub engine: EngineSettings,
     /// `[loading]`: lab-test loading (all keys have defaults).
     #[serde(default)]
     pub loading: LoadingSection,
@@ -613,28 +613,6 @@ impl Default for PlatensSection {
     }
 }
 
-/// `[engine]`: time stepping and contact detection.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct EngineSection {
-    /// Local damping α of the tests, in [0, 1); default 0.7 (ambiguity 7).
-    pub damping: f64,
-    /// Time-step safety factor, in (0, 1]; default 0.8.
-    pub timestep_safety: f64,
-    /// Neighbour-list skin (mm), > 0 and at most `particles.diameter_max_mm`; default 0.03.
-    pub skin_mm: f64,
-}
-
-impl Default for EngineSection {
-    fn default() -> Self {
-        Self {
-            damping: 0.7,
-            timestep_safety: 0.8,
-            skin_mm: 0.03,
-        }
-    }
-}
-
 /// What the platen speed refers to (`loading.speed_applies_to`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -707,6 +685,32 @@ pub struct LoadingSection {
     /// with `brazilian_jaws = "curved"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub brazilian_jaw_radius_ratio: Option<f64>,
+}
+
+/// Curved Brazilian jaws: jaw radius over disc radius when the file does not say (ISRM).
+pub const DEFAULT_JAW_RADIUS_RATIO: f64 = 1.5;
+
+impl LoadingSection {
+    /// Speed of each platen (m/s): `platen_speed_m_s`, halved with `speed_applies_to =
+    /// "total"`.
+    pub fn platen_speed(&self) -> f64 {
+        match self.speed_applies_to {
+            SpeedAppliesTo::EachPlaten => self.platen_speed_m_s,
+            SpeedAppliesTo::Total => 0.5 * self.platen_speed_m_s,
+        }
+    }
+
+    /// The Brazilian test's platens, with the default jaw radius filled in.
+    pub fn jaws(&self) -> gbdem_specimen::BrazilianJaws {
+        match self.brazilian_jaws {
+            BrazilianJawsKind::Flat => gbdem_specimen::BrazilianJaws::Flat,
+            BrazilianJawsKind::Curved => gbdem_specimen::BrazilianJaws::Curved {
+                radius_ratio: self
+                    .brazilian_jaw_radius_ratio
+                    .unwrap_or(DEFAULT_JAW_RADIUS_RATIO),
+            },
+        }
+    }
 }
 
 impl Default for LoadingSection {

@@ -110,17 +110,11 @@ fn preset_parses_validates_and_converts() {
         .sum::<f64>();
     assert!((r.packing.density - rho).abs() < 1e-9);
 
-    assert_eq!(
-        r.engine,
-        EngineConfig {
-            damping: 0.7,
-            timestep_safety: 0.8,
-            skin: 0.03 * 1e-3
-        }
-    );
-    assert_eq!(r.loading.platen_speed, 0.05);
-    assert_eq!(r.loading.confinements, [1e6, 2e6, 4e6]);
-    assert_eq!(r.loading.history_interval, 200);
+    assert_eq!((r.engine.damping, r.engine.timestep_safety), (0.7, 0.8));
+    assert_eq!(r.engine.skin_mm.m(), 0.03 * 1e-3);
+    assert_eq!(r.loading.platen_speed(), 0.05);
+    assert_eq!(r.loading.confinement_mpa, [1.0, 2.0, 4.0]);
+    assert_eq!(r.loading.history_interval_steps, 200);
     assert_eq!(r.loading.relax_steps, 2000);
     assert_eq!(r.seed, 1);
 
@@ -350,7 +344,7 @@ fn minimal_file_gets_the_defaults() {
     assert_eq!(r.gbm.interface.joint_fric, 20f64.to_radians().tan());
     assert_eq!(r.gbm.interface.bond.rmul, 1.0);
     assert_eq!(r.platen, LinearMaterial::new(1.5e9, 1.0, 0.0));
-    assert_eq!(r.loading.confinements, [1e6, 2e6, 4e6]);
+    assert_eq!(r.loading.confinement_mpa, [1.0, 2.0, 4.0]);
     assert_eq!(r.mineral_colors, [Rgb::palette(0), Rgb::palette(1)]);
     assert_eq!(r.paper, None);
     assert_eq!(r.targets, LabValues::default());
@@ -839,8 +833,8 @@ fn override_number_string_bool_and_array() {
     );
     assert_eq!(r.gbm.scatter, Scatter::Weibull { modulus: 6.0 });
     assert!(r.gbm.scatter_stiffness);
-    assert_eq!(r.loading.confinements, [0.5e6, 3e6]);
-    assert_eq!(r.loading.platen_speed, 0.025);
+    assert_eq!(r.loading.confinement_mpa, [0.5, 3.0]);
+    assert_eq!(r.loading.platen_speed(), 0.025);
     assert_eq!(r.gbm.interface.boundary, BoundaryModel::ParallelBond);
     assert_eq!(r.gbm.grains.sizing, GrainSizing::GrainCount(500));
 }
@@ -1291,13 +1285,10 @@ fn brazilian_jaws_default_to_flat_and_stay_out_of_the_material_text() {
     let f = with(&[]).unwrap();
     // absent keys leave the written file as before the keys existed (run folders match)
     assert!(!f.to_toml_string().unwrap().contains("brazilian_jaw"));
-    assert_eq!(
-        f.resolve().unwrap().loading.brazilian_jaws,
-        BrazilianJaws::Flat
-    );
+    assert_eq!(f.resolve().unwrap().loading.jaws(), BrazilianJaws::Flat);
     let curved = with(&["loading.brazilian_jaws=\"curved\""]).unwrap();
     assert_eq!(
-        curved.resolve().unwrap().loading.brazilian_jaws,
+        curved.resolve().unwrap().loading.jaws(),
         BrazilianJaws::Curved { radius_ratio: 1.5 }
     );
     assert!(
@@ -1312,7 +1303,7 @@ fn brazilian_jaws_default_to_flat_and_stay_out_of_the_material_text() {
     ])
     .unwrap();
     assert_eq!(
-        wide.resolve().unwrap().loading.brazilian_jaws,
+        wide.resolve().unwrap().loading.jaws(),
         BrazilianJaws::Curved { radius_ratio: 2.5 }
     );
     let e = error(

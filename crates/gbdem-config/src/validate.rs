@@ -48,18 +48,6 @@ fn unit_closed(key: &str, v: f64) -> Result<(), Issue> {
     check_range(key, v, Bound::Closed(0.0), Bound::Closed(1.0))
 }
 
-/// A length that must not exceed the largest ball diameter (a wider skin or installation gap
-/// would pair up every ball with all its neighbours' neighbours).
-fn at_most_diameter(key: &str, v_mm: f64, d_max_mm: f64) -> Result<(), Issue> {
-    if v_mm <= d_max_mm {
-        return Ok(());
-    }
-    Err(Issue::new(
-        key,
-        format!("expected at most particles.diameter_max_mm = {d_max_mm}, got {v_mm}"),
-    ))
-}
-
 /// Check one specimen: the dimension keys of its shape (through [`vessel_from_spec`]) and its
 /// size against the largest ball diameter.
 fn check_vessel(prefix: &str, spec: &VesselSpec, d_max_mm: f64) -> Result<(), Issue> {
@@ -236,21 +224,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
     positive("platens.kratio", f.platens.kratio)?;
     non_negative("platens.fric", f.platens.fric)?;
 
-    let e = &f.engine;
-    check_range(
-        "engine.damping",
-        e.damping,
-        Bound::Closed(0.0),
-        Bound::Open(1.0),
-    )?;
-    check_range(
-        "engine.timestep_safety",
-        e.timestep_safety,
-        Bound::Open(0.0),
-        Bound::Closed(1.0),
-    )?;
-    positive("engine.skin_mm", e.skin_mm)?;
-    at_most_diameter("engine.skin_mm", e.skin_mm, d_max)?;
+    f.engine.validate(d_max)?;
 
     let l = &f.loading;
     positive("loading.platen_speed_m_s", l.platen_speed_m_s)?;

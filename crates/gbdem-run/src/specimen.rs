@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use gbdem_specimen::grains::Tessellation;
-use gbdem_specimen::{EngineSettings, Specimen, Vessel, make_specimen};
+use gbdem_specimen::{Specimen, Vessel, make_specimen};
 
 use crate::error::{input, specimen_error};
 use crate::folder::{version, write_json};
@@ -33,12 +33,7 @@ pub fn check(model: &Model, disc: bool) -> Result<()> {
 pub fn build(model: &Model, disc: bool, observer: &dyn Observer) -> Result<Specimen> {
     let c = &model.config;
     let vessel: Vessel = if disc { c.brazilian_disc } else { c.vessel };
-    let engine = EngineSettings {
-        damping: c.engine.damping,
-        timestep_safety: c.engine.timestep_safety,
-        skin: c.engine.skin,
-    };
-    let s = make_specimen(&vessel, &c.packing, &c.gbm, c.platen, &engine, model.seed)
+    let s = make_specimen(&vessel, &c.packing, &c.gbm, c.platen, &c.engine, model.seed)
         .map_err(specimen_error)?;
     for w in s.packing.warnings() {
         observer.warning(&w.to_string());

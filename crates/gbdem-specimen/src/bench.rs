@@ -56,7 +56,7 @@ pub fn bench_world(particles: usize, model: BenchModel, seed: u64) -> Result<Wor
     let (mut world, _) = make_packing(&vessel, &params, seed)?;
     world.materials.set(0, LinearMaterial::new(1.1e9, 3.0, 0.5));
     // the lab tests' neighbour-list skin (`engine.skin_mm` default 0.03 mm), not genesis' wider one
-    world.params.skin = crate::specimen::EngineSettings::default().skin;
+    world.params.skin = crate::specimen::EngineSettings::default().skin_mm.m();
     world.invalidate();
     match model {
         BenchModel::Linear => {}

@@ -1,6 +1,8 @@
 //! A specimen: the cemented world plus what the lab tests and analyses need to know about it.
 
 use gbdem_engine::{LinearMaterial, StepParams, TimeStepMode, World};
+use gbdem_units::{Bound, KeyError, Mm, at_most_key, check, positive};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SpecimenError;
@@ -8,15 +10,17 @@ use crate::gbm::{GbmModel, GbmReport, GrainMap, assemble, check_before_genesis};
 use crate::packing::{PackingParams, PackingReport, make_packing};
 use crate::vessel::Vessel;
 
-/// Engine settings of a specimen's runs (SI).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// `[engine]`: time stepping and contact detection of a specimen's runs, read straight from
+/// the material file's keys.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
 pub struct EngineSettings {
-    /// Local damping α.
+    /// Local damping α of the tests, in [0, 1); default 0.7 (ambiguity 7).
     pub damping: f64,
-    /// Time-step safety factor.
+    /// Time-step safety factor, in (0, 1]; default 0.8.
     pub timestep_safety: f64,
-    /// Neighbour-list skin (m).
-    pub skin: f64,
+    /// Neighbour-list skin (mm), > 0 and at most `particles.diameter_max_mm`; default 0.03.
+    pub skin_mm: Mm,
 }
 
 impl Default for EngineSettings {
@@ -24,8 +28,34 @@ impl Default for EngineSettings {
         Self {
             damping: 0.7,
             timestep_safety: gbdem_engine::params::DEFAULT_TIMESTEP_SAFETY,
-            skin: 3e-5,
+            skin_mm: Mm(0.03),
         }
+    }
+}
+
+impl EngineSettings {
+    /// Check every key; `diameter_max_mm` is `particles.diameter_max_mm`, the bound of the
+    /// skin.
+    pub fn validate(&self, diameter_max_mm: f64) -> Result<(), KeyError> {
+        check(
+            "engine.damping",
+            self.damping,
+            Bound::Closed(0.0),
+            Bound::Open(1.0),
+        )?;
+        check(
+            "engine.timestep_safety",
+            self.timestep_safety,
+            Bound::Open(0.0),
+            Bound::Closed(1.0),
+        )?;
+        positive("engine.skin_mm", self.skin_mm.value())?;
+        at_most_key(
+            "engine.skin_mm",
+            self.skin_mm.value(),
+            "particles.diameter_max_mm",
+            diameter_max_mm,
+        )
     }
 }
 
@@ -106,7 +136,7 @@ pub fn make_specimen(
             safety: engine.timestep_safety,
         },
         local_damping: engine.damping,
-        skin: engine.skin,
+        skin: engine.skin_mm.m(),
         joint_kinematics: model.interface.joint_kinematics,
         ..world.params.clone()
     };

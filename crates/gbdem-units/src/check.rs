@@ -103,6 +103,18 @@ pub fn non_negative(key: &str, v: f64) -> Result<(), KeyError> {
     check(key, v, Bound::Closed(0.0), Bound::None)
 }
 
+/// `v` ≤ the value `bound` of another key `bound_key` (e.g. a length at most the largest
+/// particle diameter).
+pub fn at_most_key(key: &str, v: f64, bound_key: &str, bound: f64) -> Result<(), KeyError> {
+    if v <= bound {
+        return Ok(());
+    }
+    Err(KeyError::new(
+        key,
+        format!("expected at most {bound_key} = {bound}, got {v}"),
+    ))
+}
+
 /// A whole number ≥ 1.
 pub fn at_least_one(key: &str, v: u64) -> Result<(), KeyError> {
     if v >= 1 {

@@ -14,5 +14,5 @@
 mod check;
 mod quantity;
 
-pub use check::{Bound, KeyError, at_least_one, check, non_negative, positive};
+pub use check::{Bound, KeyError, at_least_one, at_most_key, check, non_negative, positive};
 pub use quantity::{Gpa, Mm, Mpa, Unit};

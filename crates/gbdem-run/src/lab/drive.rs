@@ -26,12 +26,12 @@ const CHECKPOINT_SECONDS: f64 = 120.0;
 fn loading(model: &Model) -> LoadingParams {
     let l = &model.config.loading;
     LoadingParams {
-        platen_speed: l.platen_speed,
+        platen_speed: l.platen_speed(),
         post_peak_fraction: l.post_peak_fraction,
         max_axial_strain: l.max_axial_strain,
         plateau_strain: l.triaxial_plateau_strain,
         plateau_rise: l.triaxial_plateau_rise,
-        history_interval: l.history_interval,
+        history_interval: l.history_interval_steps,
         relax_steps: l.relax_steps,
         servo_alpha: l.servo_alpha,
         ..LoadingParams::default()
@@ -87,7 +87,7 @@ pub(super) fn run_test(
             }
         };
         let specimen_summary = serde_json::to_string(&specimen::summary(&spec, model))?;
-        let jaws = model.config.loading.brazilian_jaws;
+        let jaws = model.config.loading.jaws();
         let run = LabRun::with_jaws(spec, kind, loading(model), jaws).map_err(lab_error)?;
         gbdem_output::atomic::write_atomic(dir.join("material.toml"), model.text.as_bytes())?;
         RunState {

@@ -1,7 +1,9 @@
 //! `[genesis]`: the settings of the packing genesis, read straight from the material file's
 //! keys (one definition: this type is the schema, the check and the parameters).
 
-use gbdem_units::{Bound, Gpa, KeyError, Mm, Mpa, at_least_one, check, non_negative, positive};
+use gbdem_units::{
+    Bound, Gpa, KeyError, Mm, Mpa, at_least_one, at_most_key, check, non_negative, positive,
+};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -124,14 +126,12 @@ impl GenesisParams {
         )?;
         let gap = self.install_gap_mm.value();
         non_negative("genesis.install_gap_mm", gap)?;
-        if gap > diameter_max_mm {
-            return Err(KeyError::new(
-                "genesis.install_gap_mm",
-                format!(
-                    "expected at most particles.diameter_max_mm = {diameter_max_mm}, got {gap}"
-                ),
-            ));
-        }
+        at_most_key(
+            "genesis.install_gap_mm",
+            gap,
+            "particles.diameter_max_mm",
+            diameter_max_mm,
+        )?;
         check(
             "genesis.install_gap_ratio",
             self.install_gap_ratio,
