@@ -5,6 +5,7 @@
 //! A value is kept in the unit of its key (MPa, GPa, degrees), exactly as written in the file:
 //! it is compared with measured values in the same units and written back unchanged.
 
+use gbdem_units::{Deg, Gpa, Mpa};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -102,22 +103,22 @@ impl Property {
 pub struct LabValues {
     /// Uniaxial compressive strength (MPa).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub ucs_mpa: Option<f64>,
+    pub ucs_mpa: Option<Mpa>,
     /// (Brazilian) tensile strength (MPa).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub tensile_strength_mpa: Option<f64>,
+    pub tensile_strength_mpa: Option<Mpa>,
     /// Young's modulus (GPa).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub young_gpa: Option<f64>,
+    pub young_gpa: Option<Gpa>,
     /// Poisson's ratio, in (−1, 0.5).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub poisson: Option<f64>,
     /// Mohr–Coulomb cohesion (MPa).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub cohesion_mpa: Option<f64>,
+    pub cohesion_mpa: Option<Mpa>,
     /// Mohr–Coulomb friction angle (degrees), in [0, 90).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub friction_angle_deg: Option<f64>,
+    pub friction_angle_deg: Option<Deg>,
     /// Lab stress–strain curve, a two-column CSV (`[lab]` only); a relative path is relative
     /// to the folder of the material file.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -128,12 +129,12 @@ impl LabValues {
     /// The value of `p`, in the unit of its key.
     pub fn get(&self, p: Property) -> Option<f64> {
         match p {
-            Property::Ucs => self.ucs_mpa,
-            Property::TensileStrength => self.tensile_strength_mpa,
-            Property::Young => self.young_gpa,
+            Property::Ucs => self.ucs_mpa.map(|v| v.value()),
+            Property::TensileStrength => self.tensile_strength_mpa.map(|v| v.value()),
+            Property::Young => self.young_gpa.map(|v| v.value()),
             Property::Poisson => self.poisson,
-            Property::Cohesion => self.cohesion_mpa,
-            Property::FrictionAngle => self.friction_angle_deg,
+            Property::Cohesion => self.cohesion_mpa.map(|v| v.value()),
+            Property::FrictionAngle => self.friction_angle_deg.map(|v| v.value()),
         }
     }
 }

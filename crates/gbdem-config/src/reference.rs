@@ -216,7 +216,7 @@ fn key_doc(root: &Value, p: &Value, path: &str, required: bool) -> KeyDoc {
     let kind = if !choices.is_empty() {
         "choice".to_string()
     } else {
-        value_kind(body)
+        value_kind(root, body)
     };
     let mut description = text(p, "description");
     if description.is_empty() {
@@ -232,7 +232,7 @@ fn key_doc(root: &Value, p: &Value, path: &str, required: bool) -> KeyDoc {
     }
 }
 
-fn value_kind(s: &Value) -> String {
+fn value_kind(root: &Value, s: &Value) -> String {
     let types: Vec<&str> = match s.get("type") {
         Some(Value::String(t)) => vec![t.as_str()],
         Some(Value::Array(a)) => a.iter().filter_map(Value::as_str).collect(),
@@ -240,7 +240,10 @@ fn value_kind(s: &Value) -> String {
     };
     match types.iter().find(|t| **t != "null") {
         Some(&"array") => {
-            let item = s.get("items").map(value_kind).unwrap_or_default();
+            let item = s
+                .get("items")
+                .map(|i| value_kind(root, resolve(root, i)))
+                .unwrap_or_default();
             format!("list of {item}s")
         }
         Some(t) => t.to_string(),
@@ -396,6 +399,57 @@ mod tests {
         sorted.sort();
         sorted.dedup();
         assert_eq!(sorted.len(), keys.len());
+    }
+
+    /// One definition of each unit: a key's suffix (`_mm`, `_mpa`, `_gpa`, `_deg`) and the type
+    /// that converts it ([`gbdem_units::Mm`], …) agree, both ways, in every table.
+    #[test]
+    fn every_unit_suffix_has_its_unit_type() {
+        let root = serde_json::to_value(schemars::schema_for!(MaterialFile)).unwrap();
+        let unit_of = |name: &str| {
+            [
+                ("_mm", "Mm"),
+                ("_mpa", "Mpa"),
+                ("_gpa", "Gpa"),
+                ("_deg", "Deg"),
+            ]
+            .into_iter()
+            .find(|(suffix, _)| name.ends_with(suffix))
+            .map(|(_, t)| t)
+        };
+        // the definition a property refers to, through Option and lists
+        fn target(p: &Value) -> Option<String> {
+            if let Some(r) = p.get("$ref").and_then(Value::as_str) {
+                return Some(r.trim_start_matches("#/$defs/").to_string());
+            }
+            if let Some(alts) = p.get("anyOf").and_then(Value::as_array) {
+                return alts.iter().find_map(target);
+            }
+            p.get("items").and_then(target)
+        }
+        let mut checked = 0;
+        let mut tables: Vec<&Value> = vec![&root];
+        tables.extend(root["$defs"].as_object().unwrap().values());
+        for t in tables {
+            let Some(props) = t.get("properties").and_then(Value::as_object) else {
+                continue;
+            };
+            for (name, p) in props {
+                let found = target(p);
+                let is_unit = |d: &str| ["Mm", "Mpa", "Gpa", "Deg"].contains(&d);
+                match unit_of(name) {
+                    Some(u) => {
+                        assert_eq!(found.as_deref(), Some(u), "key `{name}`");
+                        checked += 1;
+                    }
+                    None => assert!(
+                        !found.as_deref().is_some_and(is_unit),
+                        "key `{name}` has a unit type but no unit suffix"
+                    ),
+                }
+            }
+        }
+        assert!(checked >= 40, "only {checked} unit keys found");
     }
 
     #[test]

@@ -37,10 +37,7 @@ use super::schema::{
 pub use super::values::parse_color;
 use super::values::vessel_from_spec;
 use gbdem_output::plot::Rgb;
-
-const MM: f64 = 1e-3;
-const MPA: f64 = 1e6;
-const GPA: f64 = 1e9;
+use gbdem_units::{Gpa, Mm};
 
 /// A material file converted into the SI types of the library crates.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,15 +161,15 @@ impl MaterialFile {
                 "missing: a Neper .tess or .tesr file is required with grains.tessellation = \"file\"",
             )
         })?;
-        let scale = g.tessellation_scale_mm.unwrap_or(1.0);
-        if !(scale.is_finite() && scale > 0.0) {
+        let scale = g.tessellation_scale_mm.unwrap_or(Mm(1.0));
+        if !(scale.value().is_finite() && scale.value() > 0.0) {
             return Err(Issue::new(
                 "grains.tessellation_scale_mm",
                 format!("expected a length > 0 (mm per file unit), got {scale}"),
             ));
         }
-        let offset = g.tessellation_offset_mm.unwrap_or([0.0; 3]);
-        if offset.iter().any(|v| !v.is_finite()) {
+        let offset = g.tessellation_offset_mm.unwrap_or([Mm(0.0); 3]);
+        if offset.iter().any(|v| !v.value().is_finite()) {
             return Err(Issue::new(
                 "grains.tessellation_offset_mm",
                 format!("expected three finite lengths in mm, got {offset:?}"),
@@ -190,8 +187,8 @@ impl MaterialFile {
         let cells = crate::neper::parse_tessellation(
             &bytes,
             &path.display().to_string(),
-            scale * MM,
-            glam::DVec3::from_array(offset) * MM,
+            scale.m(),
+            glam::DVec3::from_array(offset.map(Mm::m)),
             &sibling,
         )
         .map_err(|e| Issue::new(key, e.to_string()))?;
@@ -276,12 +273,12 @@ impl MaterialFile {
         let quick_vessel = vessel_from_spec("specimen.quick", &s.quick)?;
         let b = &s.brazilian;
         let brazilian_disc = Vessel::Disc {
-            diameter: b.diameter_mm * MM,
-            thickness: b.thickness_mm * MM,
+            diameter: b.diameter_mm.m(),
+            thickness: b.thickness_mm.m(),
         };
         let quick_brazilian_disc = Vessel::Disc {
-            diameter: b.quick_diameter_mm * MM,
-            thickness: b.quick_thickness_mm * MM,
+            diameter: b.quick_diameter_mm.m(),
+            thickness: b.quick_thickness_mm.m(),
         };
 
         // minerals
@@ -291,38 +288,41 @@ impl MaterialFile {
             .map(|(name, m)| MineralModel {
                 name: name.clone(),
                 fraction: m.fraction,
-                crystal_size: m.crystal_size_mm * MM,
-                crystal_size_half_range: m.crystal_size_half_range_mm * MM,
+                crystal_size: m.crystal_size_mm.m(),
+                crystal_size_half_range: m.crystal_size_half_range_mm.m(),
                 crystal_size_spread: match self.grains.crystal_size_spread {
                     CrystalSpreadKind::HalfRange => CrystalSpread::UniformHalfRange,
                     CrystalSpreadKind::Std => CrystalSpread::NormalStd,
                 },
                 density: m.density_kg_m3,
                 linear: LinearMaterial::new(
-                    m.emod_gpa * GPA,
+                    m.emod_gpa.pa(),
                     m.kratio,
-                    m.fric.unwrap_or_else(|| m.pb_fa_deg.to_radians().tan()),
+                    m.fric.unwrap_or_else(|| m.pb_fa_deg.rad().tan()),
                 ),
                 bond: BondModel {
-                    emod: m.pb_emod_gpa * GPA,
+                    emod: m.pb_emod_gpa.pa(),
                     kratio: m.pb_kratio,
                     rmul: m.pb_rmul,
                     mcf: m.pb_mcf,
-                    ten: m.pb_ten_mpa * MPA,
-                    coh: m.pb_coh_mpa * MPA,
-                    fa_deg: m.pb_fa_deg,
+                    ten: m.pb_ten_mpa.pa(),
+                    coh: m.pb_coh_mpa.pa(),
+                    fa_deg: m.pb_fa_deg.value(),
                 },
                 flat_joint: Some(FlatJointModel {
-                    emod: m.fj_emod_gpa.unwrap_or(m.emod_gpa + m.pb_emod_gpa) * GPA,
+                    emod: m
+                        .fj_emod_gpa
+                        .unwrap_or(Gpa(m.emod_gpa.value() + m.pb_emod_gpa.value()))
+                        .pa(),
                     kratio: m.fj_kratio.unwrap_or(m.pb_kratio),
                     rmul: m.fj_rmul.unwrap_or(m.pb_rmul),
-                    ten: m.fj_ten_mpa.unwrap_or(m.pb_ten_mpa) * MPA,
-                    coh: m.fj_coh_mpa.unwrap_or(m.pb_coh_mpa) * MPA,
-                    fa_deg: m.fj_fa_deg.unwrap_or(m.pb_fa_deg),
+                    ten: m.fj_ten_mpa.unwrap_or(m.pb_ten_mpa).pa(),
+                    coh: m.fj_coh_mpa.unwrap_or(m.pb_coh_mpa).pa(),
+                    fa_deg: m.fj_fa_deg.unwrap_or(m.pb_fa_deg).value(),
                     fric: m
                         .fj_fric
                         .or(m.fric)
-                        .unwrap_or_else(|| m.pb_fa_deg.to_radians().tan()),
+                        .unwrap_or_else(|| m.pb_fa_deg.rad().tan()),
                 }),
             })
             .collect();
@@ -332,15 +332,15 @@ impl MaterialFile {
         };
 
         let i = &self.interface;
-        let fric = i.fric.unwrap_or_else(|| i.fa_deg.to_radians().tan());
+        let fric = i.fric.unwrap_or_else(|| i.fa_deg.rad().tan());
         let bond = BondModel {
-            emod: i.pb_emod_gpa * GPA,
+            emod: i.pb_emod_gpa.pa(),
             kratio: i.pb_kratio,
             rmul: i.rmul,
             mcf: i.mcf,
-            ten: i.ten_mpa * MPA,
-            coh: i.coh_mpa * MPA,
-            fa_deg: i.fa_deg,
+            ten: i.ten_mpa.pa(),
+            coh: i.coh_mpa.pa(),
+            fa_deg: i.fa_deg.value(),
         };
         let interface = InterfaceModel {
             boundary: match self.grains.boundary {
@@ -348,15 +348,15 @@ impl MaterialFile {
                 BoundaryKind::ParallelBond => BoundaryModel::ParallelBond,
                 BoundaryKind::FlatJoint => BoundaryModel::FlatJoint,
             },
-            linear: LinearMaterial::new(i.emod_gpa * GPA, i.kratio, fric),
+            linear: LinearMaterial::new(i.emod_gpa.pa(), i.kratio, fric),
             bond,
             joint_fric: fric,
             // the bond's strengths, with the modulus of the linear spring and bond it replaces
             flat_joint: Some(FlatJointModel {
-                emod: (i.emod_gpa + i.pb_emod_gpa) * GPA,
+                emod: Gpa(i.emod_gpa.value() + i.pb_emod_gpa.value()).pa(),
                 ..FlatJointModel::from_bond(&bond, fric)
             }),
-            joint_dilation_deg: i.dilation_deg,
+            joint_dilation_deg: i.dilation_deg.value(),
             joint_stiffness: match i.sj_stiffness_rule {
                 StiffnessRuleKind::SumOfModuli => JointStiffnessRule::SumOfModuli,
                 StiffnessRuleKind::BondModulus => JointStiffnessRule::BondModulus,
@@ -365,8 +365,8 @@ impl MaterialFile {
                 JointNormalKind::Facet => JointNormal::Facet,
                 JointNormalKind::Contact => JointNormal::Contact,
                 JointNormalKind::Global => JointNormal::from_dip(
-                    i.joint_dip_deg.unwrap_or(0.0).to_radians(),
-                    i.joint_dip_direction_deg.unwrap_or(0.0).to_radians(),
+                    i.joint_dip_deg.unwrap_or_default().rad(),
+                    i.joint_dip_direction_deg.unwrap_or_default().rad(),
                 ),
             },
             joint_kinematics: match i.joint_kinematics {
@@ -410,8 +410,8 @@ impl MaterialFile {
         let g = &self.genesis;
         let p = &self.particles;
         let packing = PackingParams {
-            diameter_min: p.diameter_min_mm * MM,
-            diameter_max: p.diameter_max_mm * MM,
+            diameter_min: p.diameter_min_mm.m(),
+            diameter_max: p.diameter_max_mm.m(),
             distribution: match p.size_distribution {
                 SizeDistributionKind::UniformNumber => SizeDistribution::UniformByNumber,
                 SizeDistributionKind::UniformVolume => SizeDistribution::UniformByVolume,
@@ -423,7 +423,7 @@ impl MaterialFile {
             contact_kratio: g
                 .contact_kratio
                 .unwrap_or_else(|| mean(&|m| m.linear.kratio)),
-            wall_emod: self.platens.emod_gpa * GPA,
+            wall_emod: self.platens.emod_gpa.pa(),
             density: mean(&|m| m.density),
         };
         let intra = match self.grains.bond_model.unwrap_or_default() {
@@ -445,7 +445,7 @@ impl MaterialFile {
             flat_joint_structure: FlatJointStructure {
                 bonded_fraction: self.grains.fj_bonded_fraction.unwrap_or(1.0),
                 gapped_fraction: self.grains.fj_gapped_fraction.unwrap_or(0.0),
-                gap: self.grains.fj_gap_mm.unwrap_or(0.0) * MM,
+                gap: self.grains.fj_gap_mm.unwrap_or(Mm(0.0)).m(),
             },
             grains,
             install_gap: g.install_gap_mm.m(),
@@ -489,7 +489,7 @@ impl MaterialFile {
             packing,
             gbm,
             platen: LinearMaterial::new(
-                self.platens.emod_gpa * GPA,
+                self.platens.emod_gpa.pa(),
                 self.platens.kratio,
                 self.platens.fric,
             ),

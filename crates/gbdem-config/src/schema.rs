@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::properties::LabValues;
 pub use gbdem_specimen::{EngineSettings, GenesisParams};
+use gbdem_units::{Deg, Gpa, Mm, Mpa};
 
 /// A whole material file: a rock model, its specimens, the genesis and test settings, and the
 /// lab targets.
@@ -101,19 +102,19 @@ pub struct SpecimenSection {
     pub shape: Shape,
     /// Diameter (mm), cylinder and disc.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub diameter_mm: Option<f64>,
+    pub diameter_mm: Option<Mm>,
     /// Height along the loading axis z (mm), cylinder and prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub height_mm: Option<f64>,
+    pub height_mm: Option<Mm>,
     /// Size along x (mm), prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub width_mm: Option<f64>,
+    pub width_mm: Option<Mm>,
     /// Size along y (mm), prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub depth_mm: Option<f64>,
+    pub depth_mm: Option<Mm>,
     /// Thickness (mm), disc.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub thickness_mm: Option<f64>,
+    pub thickness_mm: Option<Mm>,
     /// `[specimen.quick]`: the `--quick` specimen, same keys as `[specimen]` (without
     /// sub-tables). If the table is given it must be complete; if it is left out the quick
     /// specimen is a 20 × 40 mm cylinder.
@@ -146,19 +147,19 @@ pub struct VesselSpec {
     pub shape: Shape,
     /// Diameter (mm), cylinder and disc.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub diameter_mm: Option<f64>,
+    pub diameter_mm: Option<Mm>,
     /// Height along z (mm), cylinder and prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub height_mm: Option<f64>,
+    pub height_mm: Option<Mm>,
     /// Size along x (mm), prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub width_mm: Option<f64>,
+    pub width_mm: Option<Mm>,
     /// Size along y (mm), prism.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub depth_mm: Option<f64>,
+    pub depth_mm: Option<Mm>,
     /// Thickness (mm), disc.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub thickness_mm: Option<f64>,
+    pub thickness_mm: Option<Mm>,
 }
 
 impl VesselSpec {
@@ -166,8 +167,8 @@ impl VesselSpec {
     pub fn cylinder(diameter_mm: f64, height_mm: f64) -> Self {
         Self {
             shape: Shape::Cylinder,
-            diameter_mm: Some(diameter_mm),
-            height_mm: Some(height_mm),
+            diameter_mm: Some(Mm(diameter_mm)),
+            height_mm: Some(Mm(height_mm)),
             width_mm: None,
             depth_mm: None,
             thickness_mm: None,
@@ -185,22 +186,22 @@ impl VesselSpec {
 #[serde(default, deny_unknown_fields)]
 pub struct BrazilianSection {
     /// Disc diameter (mm), default 50.
-    pub diameter_mm: f64,
+    pub diameter_mm: Mm,
     /// Disc thickness (mm), default 25.
-    pub thickness_mm: f64,
+    pub thickness_mm: Mm,
     /// `--quick` disc diameter (mm), default 20.
-    pub quick_diameter_mm: f64,
+    pub quick_diameter_mm: Mm,
     /// `--quick` disc thickness (mm), default 10.
-    pub quick_thickness_mm: f64,
+    pub quick_thickness_mm: Mm,
 }
 
 impl Default for BrazilianSection {
     fn default() -> Self {
         Self {
-            diameter_mm: 50.0,
-            thickness_mm: 25.0,
-            quick_diameter_mm: 20.0,
-            quick_thickness_mm: 10.0,
+            diameter_mm: Mm(50.0),
+            thickness_mm: Mm(25.0),
+            quick_diameter_mm: Mm(20.0),
+            quick_thickness_mm: Mm(10.0),
         }
     }
 }
@@ -221,9 +222,9 @@ pub enum SizeDistributionKind {
 #[serde(deny_unknown_fields)]
 pub struct ParticlesSection {
     /// Smallest ball diameter (mm), required.
-    pub diameter_min_mm: f64,
+    pub diameter_min_mm: Mm,
     /// Largest ball diameter (mm), required; ≥ `diameter_min_mm`.
-    pub diameter_max_mm: f64,
+    pub diameter_max_mm: Mm,
     /// `"uniform-number"` (default) or `"uniform-volume"`; the paper does not say which.
     #[serde(default)]
     pub size_distribution: SizeDistributionKind,
@@ -348,11 +349,11 @@ pub struct GrainsSection {
     pub tessellation_file: Option<String>,
     /// Length of one unit of the tessellation file, mm (default 1: the file is in mm).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub tessellation_scale_mm: Option<f64>,
+    pub tessellation_scale_mm: Option<Mm>,
     /// Shift [x, y, z] added to the scaled tessellation, mm (default [0, 0, 0]). The
     /// cylinder specimen is centred on the z axis with its base at z = 0.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub tessellation_offset_mm: Option<[f64; 3]>,
+    pub tessellation_offset_mm: Option<[Mm; 3]>,
     /// Mineral of each cell group of the tessellation file (Neper `*group`): a cell of
     /// group k takes the k-th name. Without it the minerals follow the volume fractions.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -378,15 +379,15 @@ pub struct GrainsSection {
     /// Flat joints: initial surface gap g_i of a gapped joint, mm (finite, > 0 when
     /// `fj_gapped_fraction` > 0); default 0.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub fj_gap_mm: Option<f64>,
+    pub fj_gap_mm: Option<Mm>,
 }
 
 fn one() -> f64 {
     1.0
 }
 
-fn zero() -> f64 {
-    0.0
+fn zero_deg() -> Deg {
+    Deg(0.0)
 }
 
 /// `[minerals.<name>]`: one mineral. Inside its grains, contacts are linear + parallel bond
@@ -397,14 +398,14 @@ pub struct MineralSection {
     /// Volume fraction, in (0, 1]; the fractions of all minerals sum to 1 ± 0.001.
     pub fraction: f64,
     /// Mean crystal (grain) diameter (mm).
-    pub crystal_size_mm: f64,
+    pub crystal_size_mm: Mm,
     /// Half-range of the crystal diameter (mm), ≥ 0: the paper's "± 1" read as a uniform
     /// distribution on mean ± half-range (physics.md §15, crystal-size row).
-    pub crystal_size_half_range_mm: f64,
+    pub crystal_size_half_range_mm: Mm,
     /// Ball density (kg/m³).
     pub density_kg_m3: f64,
     /// Linear contact modulus E* (GPa).
-    pub emod_gpa: f64,
+    pub emod_gpa: Gpa,
     /// Linear stiffness ratio κ* = kn/ks.
     pub kratio: f64,
     /// Friction coefficient μ of the linear part, ≥ 0; default tan(`pb_fa_deg`)
@@ -412,15 +413,15 @@ pub struct MineralSection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fric: Option<f64>,
     /// Parallel-bond modulus Ē* (GPa).
-    pub pb_emod_gpa: f64,
+    pub pb_emod_gpa: Gpa,
     /// Parallel-bond stiffness ratio κ̄*.
     pub pb_kratio: f64,
     /// Parallel-bond tensile strength σ̄c (MPa), ≥ 0.
-    pub pb_ten_mpa: f64,
+    pub pb_ten_mpa: Mpa,
     /// Parallel-bond cohesion c̄ (MPa), ≥ 0.
-    pub pb_coh_mpa: f64,
+    pub pb_coh_mpa: Mpa,
     /// Parallel-bond friction angle φ̄ (degrees), in [0, 90).
-    pub pb_fa_deg: f64,
+    pub pb_fa_deg: Deg,
     /// Parallel-bond radius multiplier λ̄, > 0; default 1.
     #[serde(default = "one")]
     pub pb_rmul: f64,
@@ -431,19 +432,19 @@ pub struct MineralSection {
     /// `emod_gpa` + `pb_emod_gpa` (the flat joint stands in for both the linear contact and the
     /// parallel bond it replaces, as `sj_stiffness_rule = "sum-of-moduli"` does for joints).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fj_emod_gpa: Option<f64>,
+    pub fj_emod_gpa: Option<Gpa>,
     /// Flat-joint stiffness ratio κ* = kn/ks; default `pb_kratio`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fj_kratio: Option<f64>,
     /// Flat-joint element tensile strength σc (MPa), ≥ 0; default `pb_ten_mpa`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fj_ten_mpa: Option<f64>,
+    pub fj_ten_mpa: Option<Mpa>,
     /// Flat-joint element cohesion c (MPa), ≥ 0; default `pb_coh_mpa`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fj_coh_mpa: Option<f64>,
+    pub fj_coh_mpa: Option<Mpa>,
     /// Flat-joint element friction angle φ (degrees), in [0, 90); default `pb_fa_deg`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fj_fa_deg: Option<f64>,
+    pub fj_fa_deg: Option<Deg>,
     /// Friction coefficient μ of broken flat-joint elements, ≥ 0; default the linear `fric`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fj_fric: Option<f64>,
@@ -506,26 +507,26 @@ impl JointKinematicsKind {
 #[serde(deny_unknown_fields)]
 pub struct InterfaceSection {
     /// Linear contact modulus E* (GPa).
-    pub emod_gpa: f64,
+    pub emod_gpa: Gpa,
     /// Bond modulus Ē* (GPa); with `sj_stiffness_rule` it sets the joint stiffness.
-    pub pb_emod_gpa: f64,
+    pub pb_emod_gpa: Gpa,
     /// Linear stiffness ratio κ*.
     pub kratio: f64,
     /// Bond (and smooth-joint) stiffness ratio κ̄* = kn/ks.
     pub pb_kratio: f64,
     /// Tensile strength (MPa), ≥ 0.
-    pub ten_mpa: f64,
+    pub ten_mpa: Mpa,
     /// Cohesion (MPa), ≥ 0.
-    pub coh_mpa: f64,
+    pub coh_mpa: Mpa,
     /// Friction angle of the strength envelope (degrees), in [0, 90).
-    pub fa_deg: f64,
+    pub fa_deg: Deg,
     /// Friction coefficient of unbonded joints and linear contacts, ≥ 0; default tan(`fa_deg`)
     /// (ambiguity 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fric: Option<f64>,
     /// Smooth-joint dilation angle ψ (degrees), in [0, 90); default 0.
-    #[serde(default = "zero")]
-    pub dilation_deg: f64,
+    #[serde(default = "zero_deg")]
+    pub dilation_deg: Deg,
     /// Radius multiplier, > 0; default 1.
     #[serde(default = "one")]
     pub rmul: f64,
@@ -541,11 +542,11 @@ pub struct InterfaceSection {
     /// Dip of the joint plane (degrees from horizontal, in [0, 90]) with
     /// `joint_normal = "global"`; default 0 (PFC's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub joint_dip_deg: Option<f64>,
+    pub joint_dip_deg: Option<Deg>,
     /// Dip direction of the joint plane (degrees clockwise from +y, in [0, 360)) with
     /// `joint_normal = "global"`; default 0 (PFC's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub joint_dip_direction_deg: Option<f64>,
+    pub joint_dip_direction_deg: Option<Deg>,
     /// `"contact-point"` (default) or `"translational"`: the smooth-joint kinematics. Left out of
     /// the written file at its default, so material files written before the key existed (and
     /// the run folders made from them) keep their text.
@@ -596,7 +597,7 @@ impl Default for ScatterSection {
 #[serde(default, deny_unknown_fields)]
 pub struct PlatensSection {
     /// Ball–wall contact modulus (GPa), kn = π R E*; default 1.5.
-    pub emod_gpa: f64,
+    pub emod_gpa: Gpa,
     /// Ball–wall stiffness ratio; default 1.
     pub kratio: f64,
     /// Ball–wall friction coefficient, ≥ 0; default 0 (frictionless platens).
@@ -606,7 +607,7 @@ pub struct PlatensSection {
 impl Default for PlatensSection {
     fn default() -> Self {
         Self {
-            emod_gpa: 1.5,
+            emod_gpa: Gpa(1.5),
             kratio: 1.0,
             fric: 0.0,
         }
@@ -668,7 +669,7 @@ pub struct LoadingSection {
     pub triaxial_plateau_rise: f64,
     /// Confining stresses of the triaxial series (MPa), each ≥ 0 and all distinct, at least
     /// one; default [1, 2, 4].
-    pub confinement_mpa: Vec<f64>,
+    pub confinement_mpa: Vec<Mpa>,
     /// Relaxation factor α of the confining servo, in (0, 1]; default 0.5.
     pub servo_alpha: f64,
     /// Steps between two history records, ≥ 1; default 200.
@@ -700,6 +701,11 @@ impl LoadingSection {
         }
     }
 
+    /// The confining stresses of the triaxial series (MPa, as written).
+    pub fn confinements_mpa(&self) -> Vec<f64> {
+        self.confinement_mpa.iter().map(|c| c.value()).collect()
+    }
+
     /// The Brazilian test's platens, with the default jaw radius filled in.
     pub fn jaws(&self) -> gbdem_specimen::BrazilianJaws {
         match self.brazilian_jaws {
@@ -722,7 +728,7 @@ impl Default for LoadingSection {
             max_axial_strain: 0.03,
             triaxial_plateau_strain: 0.005,
             triaxial_plateau_rise: 0.01,
-            confinement_mpa: vec![1.0, 2.0, 4.0],
+            confinement_mpa: vec![Mpa(1.0), Mpa(2.0), Mpa(4.0)],
             servo_alpha: 0.5,
             history_interval_steps: 200,
             relax_steps: 2000,

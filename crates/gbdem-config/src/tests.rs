@@ -113,21 +113,24 @@ fn preset_parses_validates_and_converts() {
     assert_eq!((r.engine.damping, r.engine.timestep_safety), (0.7, 0.8));
     assert_eq!(r.engine.skin_mm.m(), 0.03 * 1e-3);
     assert_eq!(r.loading.platen_speed(), 0.05);
-    assert_eq!(r.loading.confinement_mpa, [1.0, 2.0, 4.0]);
+    assert_eq!(r.loading.confinements_mpa(), [1.0, 2.0, 4.0]);
     assert_eq!(r.loading.history_interval_steps, 200);
     assert_eq!(r.loading.relax_steps, 2000);
     assert_eq!(r.seed, 1);
 
-    assert_eq!(r.targets.ucs_mpa, Some(10.14));
-    assert_eq!(r.targets.tensile_strength_mpa, Some(0.29));
-    assert_eq!(r.targets.young_gpa, Some(2.56));
+    assert_eq!(r.targets.ucs_mpa.map(|v| v.value()), Some(10.14));
+    assert_eq!(
+        r.targets.tensile_strength_mpa.map(|v| v.value()),
+        Some(0.29)
+    );
+    assert_eq!(r.targets.young_gpa.map(|v| v.value()), Some(2.56));
     assert_eq!(r.targets.poisson, Some(0.271));
-    assert_eq!(r.targets.friction_angle_deg, Some(25.0));
+    assert_eq!(r.targets.friction_angle_deg.map(|v| v.value()), Some(25.0));
     assert_eq!(r.lab_curve, None);
     let paper = r.paper.as_ref().unwrap();
-    assert_eq!(paper.ucs_mpa, Some(9.91));
-    assert_eq!(paper.cohesion_mpa, Some(1.42));
-    assert_eq!(paper.friction_angle_deg, Some(23.0));
+    assert_eq!(paper.ucs_mpa.map(|v| v.value()), Some(9.91));
+    assert_eq!(paper.cohesion_mpa.map(|v| v.value()), Some(1.42));
+    assert_eq!(paper.friction_angle_deg.map(|v| v.value()), Some(23.0));
     assert_eq!(
         r.mineral_colors,
         [Rgb::RED, Rgb::PURPLE, Rgb::YELLOW, Rgb::BLACK]
@@ -344,7 +347,7 @@ fn minimal_file_gets_the_defaults() {
     assert_eq!(r.gbm.interface.joint_fric, 20f64.to_radians().tan());
     assert_eq!(r.gbm.interface.bond.rmul, 1.0);
     assert_eq!(r.platen, LinearMaterial::new(1.5e9, 1.0, 0.0));
-    assert_eq!(r.loading.confinement_mpa, [1.0, 2.0, 4.0]);
+    assert_eq!(r.loading.confinements_mpa(), [1.0, 2.0, 4.0]);
     assert_eq!(r.mineral_colors, [Rgb::palette(0), Rgb::palette(1)]);
     assert_eq!(r.paper, None);
     assert_eq!(r.targets, LabValues::default());
@@ -833,7 +836,7 @@ fn override_number_string_bool_and_array() {
     );
     assert_eq!(r.gbm.scatter, Scatter::Weibull { modulus: 6.0 });
     assert!(r.gbm.scatter_stiffness);
-    assert_eq!(r.loading.confinement_mpa, [0.5, 3.0]);
+    assert_eq!(r.loading.confinements_mpa(), [0.5, 3.0]);
     assert_eq!(r.loading.platen_speed(), 0.025);
     assert_eq!(r.gbm.interface.boundary, BoundaryModel::ParallelBond);
     assert_eq!(r.gbm.grains.sizing, GrainSizing::GrainCount(500));
@@ -1022,7 +1025,7 @@ fn overrides_can_repair_the_raw_file() {
         &["particles.diameter_min_mm=1.0"],
     )
     .unwrap();
-    assert_eq!(f.particles.diameter_min_mm, 1.0);
+    assert_eq!(f.particles.diameter_min_mm.value(), 1.0);
     let dir = TempDir::new();
     let path = dir.path().join(FILE);
     std::fs::write(&path, &text).unwrap();

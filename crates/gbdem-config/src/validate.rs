@@ -28,7 +28,9 @@
 //! * `lab` and `paper`: strengths and moduli > 0, cohesion ≥ 0, Poisson's ratio in (−1, 0.5),
 //!   friction angle in [0, 90), `curve_csv` not empty.
 
-use gbdem_units::{Bound, at_least_one, check as check_range, non_negative, positive};
+use gbdem_units::{Bound, Written, at_least_one, check as check_range, non_negative, positive};
+
+use crate::properties::Property;
 
 use super::error::Issue;
 use super::schema::{BrazilianJawsKind, GrainSizingKind, LabValues, MaterialFile, VesselSpec};
@@ -40,7 +42,7 @@ pub const FRACTION_SUM_TOLERANCE: f64 = 1e-3;
 /// The smallest specimen dimension in ball diameters (`particles.diameter_max_mm`).
 pub const MIN_SPECIMEN_DIAMETERS: f64 = 3.0;
 
-fn angle(key: &str, v: f64) -> Result<(), Issue> {
+fn angle(key: &str, v: impl Written) -> Result<(), Issue> {
     check_range(key, v, Bound::Closed(0.0), Bound::Open(90.0))
 }
 
@@ -61,7 +63,7 @@ fn check_vessel(prefix: &str, spec: &VesselSpec, d_max_mm: f64) -> Result<(), Is
     ];
     for (k, v) in dims {
         if let Some(v) = v {
-            check_size(&format!("{prefix}.{k}"), v, d_max_mm)?;
+            check_size(&format!("{prefix}.{k}"), v.value(), d_max_mm)?;
         }
     }
     Ok(())
@@ -84,11 +86,8 @@ fn check_size(key: &str, v_mm: f64, d_max_mm: f64) -> Result<(), Issue> {
 
 fn check_targets(prefix: &str, t: &LabValues) -> Result<(), Issue> {
     let key = |k: &str| format!("{prefix}.{k}");
-    for (k, v) in [
-        ("ucs_mpa", t.ucs_mpa),
-        ("tensile_strength_mpa", t.tensile_strength_mpa),
-        ("young_gpa", t.young_gpa),
-    ] {
+    for p in [Property::Ucs, Property::TensileStrength, Property::Young] {
+        let (k, v) = (p.key(), t.get(p));
         if let Some(v) = v {
             positive(&key(k), v)?;
         }
@@ -124,7 +123,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
             ),
         ));
     }
-    let d_max = p.diameter_max_mm;
+    let d_max = p.diameter_max_mm.value();
 
     let s = &f.specimen;
     check_vessel("specimen", &s.vessel_spec(), d_max)?;
@@ -138,7 +137,7 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
     ] {
         let key = format!("specimen.brazilian.{k}");
         positive(&key, v)?;
-        check_size(&key, v, d_max)?;
+        check_size(&key, v.value(), d_max)?;
     }
 
     f.genesis.validate(d_max)?;
@@ -184,8 +183,8 @@ pub(crate) fn check(f: &MaterialFile) -> Result<(), Issue> {
 
     let i = &f.interface;
     for (k, v) in [
-        ("emod_gpa", i.emod_gpa),
-        ("pb_emod_gpa", i.pb_emod_gpa),
+        ("emod_gpa", i.emod_gpa.value()),
+        ("pb_emod_gpa", i.pb_emod_gpa.value()),
         ("kratio", i.kratio),
         ("pb_kratio", i.pb_kratio),
         ("rmul", i.rmul),
@@ -336,11 +335,11 @@ fn check_minerals(f: &MaterialFile) -> Result<(), Issue> {
             Bound::Closed(1.0),
         )?;
         for (k, v) in [
-            ("crystal_size_mm", m.crystal_size_mm),
+            ("crystal_size_mm", m.crystal_size_mm.value()),
             ("density_kg_m3", m.density_kg_m3),
-            ("emod_gpa", m.emod_gpa),
+            ("emod_gpa", m.emod_gpa.value()),
             ("kratio", m.kratio),
-            ("pb_emod_gpa", m.pb_emod_gpa),
+            ("pb_emod_gpa", m.pb_emod_gpa.value()),
             ("pb_kratio", m.pb_kratio),
             ("pb_rmul", m.pb_rmul),
         ] {
@@ -358,7 +357,7 @@ fn check_minerals(f: &MaterialFile) -> Result<(), Issue> {
             non_negative(&key("fric"), v)?;
         }
         for (k, v) in [
-            ("fj_emod_gpa", m.fj_emod_gpa),
+            ("fj_emod_gpa", m.fj_emod_gpa.map(|v| v.value())),
             ("fj_kratio", m.fj_kratio),
             ("fj_rmul", m.fj_rmul),
         ] {
@@ -367,8 +366,8 @@ fn check_minerals(f: &MaterialFile) -> Result<(), Issue> {
             }
         }
         for (k, v) in [
-            ("fj_ten_mpa", m.fj_ten_mpa),
-            ("fj_coh_mpa", m.fj_coh_mpa),
+            ("fj_ten_mpa", m.fj_ten_mpa.map(|v| v.value())),
+            ("fj_coh_mpa", m.fj_coh_mpa.map(|v| v.value())),
             ("fj_fric", m.fj_fric),
         ] {
             if let Some(v) = v {

@@ -7,8 +7,6 @@ use gbdem_specimen::Vessel;
 use super::error::Issue;
 use super::schema::{Shape, VesselSpec};
 
-const MM: f64 = 1e-3;
-
 /// A plot colour from a name or `#rrggbb`.
 pub fn parse_color(s: &str) -> Option<Rgb> {
     let s = s.trim();
@@ -78,10 +76,10 @@ pub(crate) fn vessel_from_spec(prefix: &str, s: &VesselSpec) -> Result<Vessel, I
                 ));
             }
             (true, Some(v)) => {
-                if !(v.is_finite() && v > 0.0) {
+                if !(v.value().is_finite() && v.value() > 0.0) {
                     return Err(Issue::new(key, format!("expected a number > 0, got {v}")));
                 }
-                values.push((k, v * MM));
+                values.push((k, v.m()));
             }
             (false, None) => {}
         }

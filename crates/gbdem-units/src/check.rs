@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::quantity::Unit;
+use crate::quantity::{Unit, Written};
 
 /// A key whose value is out of range: the key's full path and what was expected.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -44,7 +44,8 @@ pub enum Bound {
 
 /// Check that the value `v` of `key` is finite and inside (`lo`, `hi`); an open upper end
 /// still gets the cap of the key's unit ([`Unit::of_key`], [`Unit::cap`]).
-pub fn check(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), KeyError> {
+pub fn check(key: &str, v: impl Written, lo: Bound, hi: Bound) -> Result<(), KeyError> {
+    let v = v.written();
     check_bounds(key, v, lo, hi)?;
     match (hi, Unit::of_key(key)) {
         (Bound::None, Some(unit)) if v > unit.cap() => Err(KeyError::new(
@@ -94,18 +95,24 @@ fn check_bounds(key: &str, v: f64, lo: Bound, hi: Bound) -> Result<(), KeyError>
 }
 
 /// `v` > 0 (and finite, within its unit's cap).
-pub fn positive(key: &str, v: f64) -> Result<(), KeyError> {
+pub fn positive(key: &str, v: impl Written) -> Result<(), KeyError> {
     check(key, v, Bound::Open(0.0), Bound::None)
 }
 
 /// `v` ≥ 0 (and finite, within its unit's cap).
-pub fn non_negative(key: &str, v: f64) -> Result<(), KeyError> {
+pub fn non_negative(key: &str, v: impl Written) -> Result<(), KeyError> {
     check(key, v, Bound::Closed(0.0), Bound::None)
 }
 
 /// `v` ≤ the value `bound` of another key `bound_key` (e.g. a length at most the largest
 /// particle diameter).
-pub fn at_most_key(key: &str, v: f64, bound_key: &str, bound: f64) -> Result<(), KeyError> {
+pub fn at_most_key(
+    key: &str,
+    v: impl Written,
+    bound_key: &str,
+    bound: impl Written,
+) -> Result<(), KeyError> {
+    let (v, bound) = (v.written(), bound.written());
     if v <= bound {
         return Ok(());
     }

@@ -14,6 +14,8 @@ pub enum Unit {
     Gpa,
     /// Metres per second (`_m_s`).
     MetresPerSecond,
+    /// Degrees (`_deg`), converted to radians on use.
+    Deg,
 }
 
 impl Unit {
@@ -24,6 +26,7 @@ impl Unit {
             ("_mpa", Unit::Mpa),
             ("_mm", Unit::Mm),
             ("_m_s", Unit::MetresPerSecond),
+            ("_deg", Unit::Deg),
         ]
         .into_iter()
         .find(|(suffix, _)| key.ends_with(suffix))
@@ -31,9 +34,10 @@ impl Unit {
     }
 
     /// The largest value a key in this unit accepts: 10⁴ GPa (diamond is about 10³), 10⁶ MPa,
-    /// 10⁵ mm (100 m), 10³ m/s.
+    /// 10⁵ mm (100 m), 10³ m/s, 360°.
     pub fn cap(self) -> f64 {
         match self {
+            Unit::Deg => 360.0,
             Unit::Gpa => 1.0e4,
             Unit::Mpa => 1.0e6,
             Unit::Mm => 1.0e5,
@@ -41,14 +45,29 @@ impl Unit {
         }
     }
 
-    /// The factor from this unit to SI.
+    /// The factor from this unit to SI (degrees: to radians, π/180; [`Deg::rad`] uses
+    /// `f64::to_radians`).
     pub fn to_si(self) -> f64 {
         match self {
+            Unit::Deg => std::f64::consts::PI / 180.0,
             Unit::Gpa => 1e9,
             Unit::Mpa => 1e6,
             Unit::Mm => 1e-3,
             Unit::MetresPerSecond => 1.0,
         }
+    }
+}
+
+/// A number as written under a key: a plain `f64` or one of the unit newtypes. The range
+/// checks take any of them.
+pub trait Written: Copy {
+    /// The number in the key's own unit.
+    fn written(self) -> f64;
+}
+
+impl Written for f64 {
+    fn written(self) -> f64 {
+        self
     }
 }
 
@@ -73,7 +92,55 @@ macro_rules! quantity {
                 self.0
             }
         }
+
+        impl Written for $name {
+            fn written(self) -> f64 {
+                self.0
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            /// The number as written (without the unit, which the key names).
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                self.0.fmt(f)
+            }
+        }
     };
+}
+
+/// An angle written in degrees (a `_deg` key).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, PartialOrd, Serialize, Deserialize, JsonSchema,
+)]
+#[serde(transparent)]
+pub struct Deg(pub f64);
+
+impl Deg {
+    /// The unit of this quantity's keys.
+    pub const UNIT: Unit = Unit::Deg;
+
+    /// The angle in radians (`f64::to_radians`).
+    pub fn rad(self) -> f64 {
+        self.0.to_radians()
+    }
+
+    /// The angle in degrees, as written under the key.
+    pub fn value(self) -> f64 {
+        self.0
+    }
+}
+
+impl Written for Deg {
+    fn written(self) -> f64 {
+        self.0
+    }
+}
+
+impl std::fmt::Display for Deg {
+    /// The number as written (without the unit, which the key names).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
 }
 
 quantity!(

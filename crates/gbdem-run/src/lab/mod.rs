@@ -192,7 +192,7 @@ impl RunFolder {
                 check_confinements(list)?;
                 list.clone()
             }
-            (None, true) => model.config.loading.confinement_mpa.clone(),
+            (None, true) => model.config.loading.confinements_mpa(),
             (_, false) => Vec::new(),
         };
         // the specimen each test will run on must have the test's shape (checked again by

@@ -266,7 +266,7 @@ pub fn run(args: &Reproduction, observer: &dyn Observer) -> Result<ReproduceOutc
     } else {
         1.0
     };
-    let confinements: Vec<f64> = cfg.loading.confinement_mpa.clone();
+    let confinements: Vec<f64> = cfg.loading.confinements_mpa();
     let parts = if args.parts.is_empty() {
         vec![Part::Table1, Part::Clay, Part::Grains]
     } else {
