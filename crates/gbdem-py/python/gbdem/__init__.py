@@ -203,10 +203,15 @@ def _default_progress() -> Callable[[str, float, str], Any]:
     except ImportError:
         tqdm = None
     bars: Dict[str, Any] = {}
+    shown: Dict[str, int] = {}
 
     def update(test: str, fraction: float, message: str) -> None:
         if tqdm is None:
-            print(f"{test}: {100 * fraction:5.1f} % {message}", file=sys.stderr)
+            # a line each time the run passes another tenth of its strain limit
+            tenth = int(10 * fraction)
+            if tenth > shown.get(test, -1):
+                shown[test] = tenth
+                print(f"{test}: {100 * fraction:5.1f} % {message}", file=sys.stderr)
             return
         bar = bars.get(test)
         if bar is None:
