@@ -520,40 +520,34 @@ impl Specimen {
     }
 }
 
-/// Run a sweep spec file into `out`; returns the folder.
+/// Run a study spec file (`kind`: `"sweep"` or `"calibration"`) into `out`, each case on
+/// `threads_per_case` threads; returns the folder.
 #[pyfunction]
-#[pyo3(signature = (spec, *, out=None, threads_per_case=1, threads=None, progress=None))]
-fn run_sweep(
+#[pyo3(signature = (kind, spec, *, out=None, threads_per_case=1, threads=None, progress=None))]
+fn run_study(
     py: Python<'_>,
+    kind: &str,
     spec: PathBuf,
     out: Option<PathBuf>,
     threads_per_case: usize,
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
+    let per_case = threads_per_case.max(1);
     let obs = PyObserver::new(progress);
-    let r = in_pool(py, threads, &obs, || {
-        gbdem_studies::run::sweep::run_sweep(&spec, out, threads_per_case.max(1), &obs)
-            .map(|(_, out, _)| out)
-    })?;
-    Ok(finish(py, &obs, r)?.display().to_string())
-}
-
-/// Run a calibration spec file into `out`; returns the folder.
-#[pyfunction]
-#[pyo3(signature = (spec, *, out=None, threads_per_case=1, threads=None, progress=None))]
-fn run_calibration(
-    py: Python<'_>,
-    spec: PathBuf,
-    out: Option<PathBuf>,
-    threads_per_case: usize,
-    threads: Option<usize>,
-    progress: Option<Py<PyAny>>,
-) -> PyResult<String> {
-    let obs = PyObserver::new(progress);
-    let r = in_pool(py, threads, &obs, || {
-        gbdem_studies::run::calibrate::run(&spec, out, threads_per_case.max(1), &obs).map(|o| o.out)
-    })?;
+    let r = match kind {
+        "sweep" => in_pool(py, threads, &obs, || {
+            gbdem_studies::run::sweep::run_sweep(&spec, out, per_case, &obs).map(|(_, out, _)| out)
+        })?,
+        "calibration" => in_pool(py, threads, &obs, || {
+            gbdem_studies::run::calibrate::run(&spec, out, per_case, &obs).map(|c| c.out)
+        })?,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "kind: expected \"sweep\" or \"calibration\", got {other:?}"
+            )));
+        }
+    };
     Ok(finish(py, &obs, r)?.display().to_string())
 }
 
@@ -583,8 +577,7 @@ fn _gbdem(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Material>()?;
     m.add_class::<Specimen>()?;
     m.add_function(wrap_pyfunction!(run_lab, m)?)?;
-    m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(run_calibration, m)?)?;
+    m.add_function(wrap_pyfunction!(run_study, m)?)?;
     m.add_function(wrap_pyfunction!(confinement_dir, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;

@@ -191,3 +191,31 @@ def test_material_text_round_trips():
     text = m.to_toml()
     assert "install_gap_mm = 0.01" in text
     assert m.name == "mudstone" and m.overrides == ["genesis.install_gap_mm=0.01"]
+
+
+def test_a_sweep_from_a_dict_equals_the_cli_sweep(tmp_path):
+    spec = {
+        "name": "tiny",
+        "preset": "mudstone",
+        "test": "ucs",
+        "quick": True,
+        "seeds": [1],
+        "set": ["loading.max_axial_strain=0.002", "specimen.quick.diameter_mm=12.0",
+                "specimen.quick.height_mm=24.0"],
+        "parameter": [{"key": "minerals.clay.fraction", "values": [0.3, 0.6]}],
+    }
+    study = gbdem.sweep(spec, out=tmp_path / "py", threads=2)
+    table = study.tables["sweep.csv"]
+    assert list(table["minerals.clay.fraction"]) == [0.3, 0.6]
+    assert table["ucs_mpa"].dtype == np.float64 and np.all(table["ucs_mpa"] > 0)
+    spec_file = Path(str(tmp_path / "py") + ".sweep.toml")
+    done = cli("sweep", str(spec_file), "--out", str(tmp_path / "cli"), "--threads", "2", "--quiet")
+    assert done.returncode == 0, done.stderr
+    for name in ["sweep.csv", "points.csv"]:
+        py_t = gbdem.read_table(tmp_path / "py" / name)
+        cli_t = gbdem.read_table(tmp_path / "cli" / name)
+        assert list(py_t) == list(cli_t), name
+        for col in py_t:
+            if not any(k in col for k in MACHINE_KEYS):
+                same = np.array_equal(py_t[col], cli_t[col], equal_nan=py_t[col].dtype.kind == "f")
+                assert same, f"{name}: {col}"

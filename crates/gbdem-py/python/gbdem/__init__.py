@@ -363,7 +363,7 @@ def sweep(
     """A sweep (docs/studies.md), as ``gbdem sweep``: a spec file, or the same keys as a dict
     (written next to ``out`` as ``<out>.sweep.toml``). Finished cases are read back, so a
     repeated call continues an interrupted sweep."""
-    folder = _gbdem.run_sweep(_spec_file(spec, out, "sweep"),
+    folder = _gbdem.run_study("sweep", _spec_file(spec, out, "sweep"),
                               out=None if out is None else os.fspath(out),
                               threads_per_case=threads_per_case, threads=threads,
                               progress=_progress(progress))
@@ -380,7 +380,7 @@ def calibrate(
 ) -> Study:
     """A calibration (docs/studies.md), as ``gbdem calibrate``; its cache replays finished
     evaluations, so a repeated call continues it."""
-    folder = _gbdem.run_calibration(_spec_file(spec, out, "calibrate"),
+    folder = _gbdem.run_study("calibration", _spec_file(spec, out, "calibrate"),
                                     out=None if out is None else os.fspath(out),
                                     threads_per_case=threads_per_case, threads=threads,
                                     progress=_progress(progress))

@@ -85,15 +85,8 @@ def run_lab(
     confinement_mpa: Optional[Sequence[float]] = None,
     specimen: Optional[_Path] = None,
 ) -> str: ...
-def run_sweep(
-    spec: _Path,
-    *,
-    out: Optional[_Path] = None,
-    threads_per_case: int = 1,
-    threads: Optional[int] = None,
-    progress: _Progress = None,
-) -> str: ...
-def run_calibration(
+def run_study(
+    kind: str,
     spec: _Path,
     *,
     out: Optional[_Path] = None,
