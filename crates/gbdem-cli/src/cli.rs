@@ -95,6 +95,28 @@ pub struct StudyStatusArgs {
     pub study_dir: PathBuf,
 }
 
+/// Submitting a study to Slurm instead of running it here (docs/cluster.md).
+#[derive(Debug, Args, Clone)]
+pub struct SlurmArgs {
+    /// Submit to Slurm: the study folder, its batch scripts (`DIR/slurm/`), an array of its
+    /// cases and the report after them (a calibration: one job).
+    #[arg(long)]
+    pub slurm: bool,
+    /// Slurm partition of the jobs.
+    #[arg(long, requires = "slurm")]
+    pub partition: Option<String>,
+    /// Time limit of each job (Slurm's format: 90, 1:30:00, 2-00:00:00); a task warned of it
+    /// saves its state and is requeued.
+    #[arg(long, requires = "slurm")]
+    pub time: Option<String>,
+    /// At most this many array tasks at once (a calibration: lab runs at once).
+    #[arg(long, requires = "slurm")]
+    pub max_running: Option<usize>,
+    /// Write the scripts (and `DIR/slurm/submit.sh`) without submitting anything.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
+}
+
 /// Options of `gbdem sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -111,6 +133,13 @@ pub struct SweepArgs {
     /// `gbdem case run`, then this command again for the tables.
     #[arg(long)]
     pub plan: bool,
+    /// Run nothing: write the tables and figures from the cases finished so far (a case not
+    /// finished is a row without values).
+    #[arg(long, conflicts_with_all = ["plan", "slurm"])]
+    pub report_only: bool,
+    /// Slurm submission.
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
@@ -129,6 +158,9 @@ pub struct CalibrateArgs {
     /// go `--threads` / this many at a time. Results are identical for any value.
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
+    /// Slurm submission.
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,
@@ -182,16 +214,19 @@ pub struct ReproduceArgs {
     /// Run nothing: write the report from the runs finished so far (safe while the
     /// reproduction runs). While runs are missing it is `report-partial.md`/`.html` with its
     /// figures under `figures/partial/`, and it names the missing runs.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "slurm")]
     pub report_only: bool,
     /// Make the folder, its marker and its case list (`cases.json`) and run nothing (a partial
     /// report lists every run as missing); run the cases with `gbdem case run`.
-    #[arg(long, conflicts_with = "report_only")]
+    #[arg(long, conflicts_with_all = ["report_only", "slurm"])]
     pub plan: bool,
     /// Threads per case (default 1): the cases run `--threads` / this many at a time. Results
     /// are identical for any value; more threads per case finish each case sooner.
     #[arg(long, default_value_t = 1, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     pub threads_per_case: usize,
+    /// Slurm submission.
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
     /// No progress lines.
     #[arg(long)]
     pub quiet: bool,

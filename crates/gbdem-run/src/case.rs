@@ -256,8 +256,12 @@ impl CaseList {
 pub enum CaseStatus {
     /// Nothing in its folder yet.
     NotStarted,
-    /// Started (a plan or checkpoint exists) and not finished: running, or stopped.
-    Started,
+    /// Started (a plan or checkpoint exists), not finished, and no gbdem process works in
+    /// its folder: stopped (interrupted, timed out, or a run that failed on other than an
+    /// engine fault); running it again resumes it.
+    Stopped,
+    /// A gbdem process works in its folder now (it holds the folder's lock).
+    Running,
     /// The run stopped on an engine fault (`fault.gbdem` in its folder).
     Failed,
     /// Finished.
@@ -265,11 +269,12 @@ pub enum CaseStatus {
 }
 
 impl CaseStatus {
-    /// The status's name (`not started`, `started`, `failed`, `finished`).
+    /// The status's name (`not started`, `stopped`, `running`, `failed`, `finished`).
     pub fn name(self) -> &'static str {
         match self {
             CaseStatus::NotStarted => "not started",
-            CaseStatus::Started => "started",
+            CaseStatus::Stopped => "stopped",
+            CaseStatus::Running => "running",
             CaseStatus::Failed => "failed",
             CaseStatus::Finished => "finished",
         }
@@ -277,15 +282,18 @@ impl CaseStatus {
 }
 
 impl Job {
-    /// Where this case stands, from the files in its folder (nothing is locked or run).
+    /// Where this case stands, from the files in its folder and whether a process holds its
+    /// lock (nothing is run).
     pub fn status(&self) -> CaseStatus {
         let summary_dir = self.summary_dir();
         if self.done_file().exists() {
             CaseStatus::Finished
         } else if summary_dir.join("fault.gbdem").exists() {
             CaseStatus::Failed
+        } else if crate::folder::is_locked(&self.dir) {
+            CaseStatus::Running
         } else if self.dir.join(PLAN_FILE).exists() {
-            CaseStatus::Started
+            CaseStatus::Stopped
         } else {
             CaseStatus::NotStarted
         }

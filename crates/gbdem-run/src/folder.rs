@@ -36,13 +36,35 @@ pub fn lock_folder(dir: &Path) -> Result<FolderLock> {
         .write(true)
         .open(&path)
         .with_context(|| format!("creating {}", path.display()))?;
-    match file.try_lock() {
-        Ok(()) | Err(std::fs::TryLockError::Error(_)) => Ok(FolderLock { _file: file }),
-        Err(std::fs::TryLockError::WouldBlock) => Err(input(format!(
-            "{}: another gbdem process is working in this folder; wait for it to finish (or stop it) first",
-            dir.display()
-        ))),
+    // a lock held for a moment ([`is_locked`] probing it) is waited out
+    for attempt in 0.. {
+        match file.try_lock() {
+            Ok(()) | Err(std::fs::TryLockError::Error(_)) => return Ok(FolderLock { _file: file }),
+            Err(std::fs::TryLockError::WouldBlock) if attempt < LOCK_RETRIES => {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => break,
+        }
     }
+    Err(input(format!(
+        "{}: another gbdem process is working in this folder; wait for it to finish (or stop it) first",
+        dir.display()
+    )))
+}
+
+/// How many times (50 ms apart) [`lock_folder`] tries a lock another process holds.
+const LOCK_RETRIES: u32 = 20;
+
+/// Whether a gbdem process holds the lock of `dir` now (it runs there). Probes with a shared
+/// lock, released at once; a process locking the folder at that moment waits it out.
+pub fn is_locked(dir: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(dir.join(LOCK_FILE)) else {
+        return false;
+    };
+    matches!(
+        file.try_lock_shared(),
+        Err(std::fs::TryLockError::WouldBlock)
+    )
 }
 
 /// Lock a finished run folder for a command that rewrites its files (`analyze`): like

@@ -17,6 +17,7 @@
 //! * [`case`], [`test_spec`] and [`runner`]: the cases of a study, the test each runs, and the
 //!   parallel case runner;
 //! * [`state`]: the checkpoint payload of a lab run and the checks of a loaded one;
+//! * [`slurm`]: a study's batch scripts for a Slurm cluster and their submission;
 //! * [`folder`]: making and locking folders; [`observe`]: progress and events out;
 //!   [`error`]: input errors and interrupted runs.
 //!
@@ -33,6 +34,7 @@ pub mod outputs;
 pub mod properties;
 pub mod report;
 pub mod runner;
+pub mod slurm;
 pub mod specimen;
 pub mod state;
 pub mod summary;

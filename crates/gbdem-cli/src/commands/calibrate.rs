@@ -10,6 +10,14 @@ use crate::progress::Console;
 
 /// `gbdem calibrate`.
 pub fn run(args: &CalibrateArgs) -> Result<()> {
+    if args.slurm.slurm {
+        let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
+        let (out, cpus, sub) =
+            gbdem_studies::run::calibrate::submit(&args.spec, args.out.clone(), &opts)?;
+        eprintln!("calibrate: one job on {cpus} CPUs → {}", out.display());
+        super::common::report_submitted("calibrate", &sub);
+        return Ok(());
+    }
     let console = Console::new(args.quiet);
     let cal = gbdem_studies::run::calibrate::run(
         &args.spec,

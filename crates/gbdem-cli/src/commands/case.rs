@@ -29,14 +29,18 @@ pub fn status(args: &StudyStatusArgs) -> Result<()> {
     let cases = case_status(&args.study_dir)?;
     let count = |s: CaseStatus| cases.iter().filter(|(_, c)| *c == s).count();
     eprintln!(
-        "{}: {} cases: {} finished, {} started, {} failed, {} not started",
+        "{}: {} cases: {} finished, {} running, {} stopped, {} failed, {} not started",
         args.study_dir.display(),
         cases.len(),
         count(CaseStatus::Finished),
-        count(CaseStatus::Started),
+        count(CaseStatus::Running),
+        count(CaseStatus::Stopped),
         count(CaseStatus::Failed),
         count(CaseStatus::NotStarted)
     );
+    if let Some(line) = gbdem_run::slurm::status_line(&args.study_dir) {
+        eprintln!("{line}");
+    }
     for (k, (job, s)) in cases.iter().enumerate() {
         println!("{k}\t{}\t{}", s.name(), job.label);
     }

@@ -41,6 +41,13 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         plan_only: args.plan,
         threads_per_case: args.threads_per_case,
     };
+    if args.slurm.slurm {
+        let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
+        let (out, n, sub) = gbdem_studies::run::reproduce::submit(&reproduction, &opts)?;
+        eprintln!("reproduce: {n} runs → {}", out.display());
+        super::common::report_submitted("reproduce", &sub);
+        return Ok(());
+    }
     let console = Console::study(args.quiet || args.report_only || args.plan);
     let outcome = gbdem_studies::run::reproduce::run(&reproduction, &console)?;
     drop(console);

@@ -9,6 +9,14 @@ use crate::progress::Console;
 
 /// `gbdem sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
+    if args.slurm.slurm {
+        let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
+        let (spec, out, n, sub) =
+            gbdem_studies::run::sweep::submit_sweep(&args.spec, args.out.clone(), &opts)?;
+        eprintln!("sweep {}: {n} cases → {}", spec.name, out.display());
+        super::common::report_submitted("sweep", &sub);
+        return Ok(());
+    }
     if args.plan {
         let (spec, out, jobs, _lock) =
             gbdem_studies::run::sweep::plan_sweep(&args.spec, args.out.clone())?;
@@ -24,13 +32,22 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let console = Console::study(args.quiet);
-    let (spec, out, outcome) = gbdem_studies::run::sweep::run_sweep(
-        &args.spec,
-        args.out.clone(),
-        args.threads_per_case,
-        &console,
-    )?;
+    let console = Console::study(args.quiet || args.report_only);
+    let (spec, out, outcome) = if args.report_only {
+        let (spec, out, outcome, missing) =
+            gbdem_studies::run::sweep::report_sweep(&args.spec, args.out.clone())?;
+        if !missing.is_empty() {
+            eprintln!("{} cases not finished: {}", missing.len(), missing.join(", "));
+        }
+        (spec, out, outcome)
+    } else {
+        gbdem_studies::run::sweep::run_sweep(
+            &args.spec,
+            args.out.clone(),
+            args.threads_per_case,
+            &console,
+        )?
+    };
     drop(console);
     if args.quiet {
         return Ok(());

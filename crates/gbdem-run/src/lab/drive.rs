@@ -67,11 +67,17 @@ pub(super) fn run_test(
     }
     let ckpt = dir.join(CHECKPOINT_FILE);
     let mut state: RunState = if ckpt.exists() {
-        load_run(
+        let state: RunState = load_run(
             &ckpt,
             "delete the file to run this test again from the start, or continue it with the \
              gbdem that wrote it",
-        )?
+        )?;
+        observer.note(&format!(
+            "{}: resuming from the checkpoint at step {}",
+            kind.name(),
+            state.run.world.step_count()
+        ));
+        state
     } else {
         let t = Instant::now();
         let spec: Specimen = match source {

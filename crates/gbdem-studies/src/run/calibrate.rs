@@ -184,16 +184,19 @@ pub struct Calibration {
     pub outcome: Outcome,
 }
 
-/// Run (or continue) the calibration of the spec file `spec_file` in `out` (default
-/// `runs/calibrate-<stem>`), each case on `threads_per_case` threads: check the start and
-/// the corners of the box, lock the folder, replay the cached evaluations and run the rest,
-/// write the calibrated material and the report.
-pub fn run(
-    spec_file: &Path,
-    out: Option<PathBuf>,
-    threads_per_case: usize,
-    observer: &dyn Observer,
-) -> Result<Calibration> {
+/// A calibration checked and ready to run.
+struct Prepared {
+    problem: CalProblem,
+    out: PathBuf,
+    /// The spec file's text.
+    text: String,
+    raw: gbdem_config::MaterialFile,
+    material_text: String,
+}
+
+/// Read the spec file, resolve the problem, and check that the start and the corners of the
+/// box give valid material files; nothing is written.
+fn prepare(spec_file: &Path, out: Option<PathBuf>) -> Result<Prepared> {
     let text = files::read_text(spec_file).map_err(study_error)?;
     let spec = crate::calibrate::CalSpec::from_str(&text, spec_file).map_err(study_error)?;
     let no_set: [&str; 0] = [];
@@ -249,6 +252,32 @@ pub fn run(
         seed: Some(0),
     })?
     .text;
+    Ok(Prepared {
+        problem,
+        out,
+        text,
+        raw,
+        material_text,
+    })
+}
+
+/// Run (or continue) the calibration of the spec file `spec_file` in `out` (default
+/// `runs/calibrate-<stem>`), each case on `threads_per_case` threads: check the start and
+/// the corners of the box, lock the folder, replay the cached evaluations and run the rest,
+/// write the calibrated material and the report.
+pub fn run(
+    spec_file: &Path,
+    out: Option<PathBuf>,
+    threads_per_case: usize,
+    observer: &dyn Observer,
+) -> Result<Calibration> {
+    let Prepared {
+        problem,
+        out,
+        text,
+        raw,
+        material_text,
+    } = prepare(spec_file, out)?;
     prepare_study_dir(&out, MARKER)?;
     let _lock = lock_folder(&out)?;
     gbdem_output::atomic::write_atomic(out.join(MARKER), text.as_bytes())?;
@@ -285,4 +314,55 @@ pub fn run(
         problem,
         outcome,
     })
+}
+
+/// Check the calibration of `spec_file` as [`run`] does, make its folder `out`, and submit it
+/// to Slurm as one job ([`gbdem_run::slurm::Work::Single`]): `gbdem calibrate` in an
+/// allocation of `threads_per_case` × `max_running` CPUs, `max_running` defaulting to the
+/// lab runs of one evaluation (seeds × tests), so each evaluation's runs go at once.
+/// Returns the folder, the CPUs of the job and what was submitted.
+pub fn submit(
+    spec_file: &Path,
+    out: Option<PathBuf>,
+    opts: &gbdem_run::slurm::SlurmOptions,
+) -> Result<(PathBuf, usize, gbdem_run::slurm::Submitted)> {
+    let p = prepare(spec_file, out)?;
+    prepare_study_dir(&p.out, MARKER)?;
+    let lock = lock_folder(&p.out)?;
+    gbdem_output::atomic::write_atomic(p.out.join(MARKER), p.text.as_bytes())?;
+    drop(lock);
+    let runs = eval_jobs(
+        &p.problem,
+        &p.out,
+        &p.problem.overrides(&p.problem.start()),
+        &p.problem.needs(),
+        "",
+    )
+    .len();
+    let cpus = opts.threads_per_case.max(1) * opts.max_running.unwrap_or(runs).max(1);
+    let abs = |q: &Path| std::path::absolute(q).unwrap_or_else(|_| q.to_path_buf());
+    let study_dir = abs(&p.out);
+    let command = vec![
+        "calibrate".to_string(),
+        abs(spec_file).to_string_lossy().into_owned(),
+        "--out".into(),
+        study_dir.to_string_lossy().into_owned(),
+        "--threads-per-case".into(),
+        opts.threads_per_case.to_string(),
+    ];
+    let name = format!(
+        "calibrate-{}",
+        spec_file
+            .file_stem()
+            .map_or("cal".into(), |s| s.to_string_lossy().into_owned())
+    );
+    let submitted = gbdem_run::slurm::submit(
+        &gbdem_run::slurm::Submission {
+            name,
+            study_dir,
+            work: gbdem_run::slurm::Work::Single { command, cpus },
+        },
+        opts,
+    )?;
+    Ok((p.out, cpus, submitted))
 }

@@ -507,3 +507,83 @@ pub fn run(args: &Reproduction, observer: &dyn Observer) -> Result<ReproduceOutc
     };
     report(&results)
 }
+
+impl Reproduction {
+    /// The `gbdem reproduce` arguments that write this reproduction's report from its
+    /// finished runs (`--report-only` with the same folder, scale, seeds, material, overrides
+    /// and parts), the folder `out` made absolute.
+    pub fn report_args(&self, out: &Path) -> Vec<String> {
+        let mut a: Vec<String> = vec![
+            "reproduce".into(),
+            "--out".into(),
+            out.to_string_lossy().into_owned(),
+            "--scale".into(),
+            self.scale.name().into(),
+            "--seeds".into(),
+            self.seeds.to_string(),
+        ];
+        match &self.material {
+            MaterialRef::Preset(name) => a.extend(["--preset".into(), name.clone()]),
+            MaterialRef::File(p) => a.extend([
+                "--config".into(),
+                std::path::absolute(p)
+                    .unwrap_or(p.clone())
+                    .to_string_lossy()
+                    .into_owned(),
+            ]),
+        }
+        for s in &self.overrides {
+            a.extend(["--set".into(), s.clone()]);
+        }
+        if !self.parts.is_empty() {
+            let names: Vec<&str> = self
+                .parts
+                .iter()
+                .map(|p| match p {
+                    Part::Table1 => "table1",
+                    Part::Clay => "clay",
+                    Part::Grains => "grains",
+                })
+                .collect();
+            a.extend(["--only".into(), names.join(",")]);
+        }
+        a.push("--report-only".into());
+        a
+    }
+}
+
+/// Plan the reproduction `args` (its folder, marker and case list, as with `plan_only`) and
+/// submit it to Slurm: the runs not finished yet as an array, then its `--report-only`
+/// depending on the array ([`gbdem_run::slurm`]). Returns the folder, the number of runs and
+/// what was submitted.
+pub fn submit(
+    args: &Reproduction,
+    opts: &gbdem_run::slurm::SlurmOptions,
+) -> Result<(PathBuf, usize, gbdem_run::slurm::Submitted)> {
+    let plan = Reproduction {
+        plan_only: true,
+        report_only: false,
+        ..args.clone()
+    };
+    let planned = run(&plan, &gbdem_run::Silent)?;
+    let out = std::path::absolute(&planned.out).unwrap_or(planned.out.clone());
+    let statuses = gbdem_run::case::status(&out)?;
+    let indices = statuses
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, s))| *s != gbdem_run::case::CaseStatus::Finished)
+        .map(|(k, _)| k)
+        .collect();
+    let submitted = gbdem_run::slurm::submit(
+        &gbdem_run::slurm::Submission {
+            name: format!("reproduce-{}", args.scale.name()),
+            study_dir: out.clone(),
+            work: gbdem_run::slurm::Work::Cases {
+                indices,
+                report: args.report_args(&out),
+            },
+        },
+        opts,
+    )?;
+    Ok((planned.out, statuses.len(), submitted))
+}

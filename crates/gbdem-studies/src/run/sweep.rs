@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use gbdem_run::case::CaseList;
 use gbdem_run::folder::{FolderLock, lock_folder, prepare_study_dir};
 use gbdem_run::runner::{run_jobs, worker_count};
+use gbdem_run::slurm::{SlurmOptions, Submission, Submitted, Work};
 use gbdem_run::{Job, JobResult, ModelSource, Observer};
 
 use crate::error::study_error;
@@ -138,4 +139,91 @@ pub fn run_sweep(
     let results: Vec<Option<JobResult>> = results.into_iter().map(Some).collect();
     let outcome = finish_sweep(&spec, Some(&out), &results)?;
     Ok((spec, out, outcome))
+}
+
+/// The spec of the sweep in `out` made from `spec_file`: the spec file must be the one the
+/// folder's sweep was made with (its copy, [`MARKER`]).
+fn reopen_sweep(spec_file: &Path, out: Option<PathBuf>) -> Result<(SweepSpec, PathBuf)> {
+    let text = files::read_text(spec_file).map_err(study_error)?;
+    let spec = SweepSpec::from_str(&text, spec_file).map_err(study_error)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("sweep-{}", spec.name)));
+    let marker = out.join(MARKER);
+    match std::fs::read_to_string(&marker) {
+        Ok(made) if made == text => Ok((spec, out)),
+        Ok(_) => Err(gbdem_run::error::input(format!(
+            "{}: this sweep was made from another spec ({} differs from {}); give the spec it was made with",
+            out.display(),
+            spec_file.display(),
+            marker.display()
+        ))),
+        Err(_) => Err(gbdem_run::error::input(format!(
+            "{}: no sweep here (no {MARKER}); --report-only reports the cases of an earlier `gbdem sweep {} --out {}`",
+            out.display(),
+            spec_file.display(),
+            out.display()
+        ))),
+    }
+}
+
+/// Reduce the cases of the sweep in `out` (made from `spec_file`) that have finished, running
+/// nothing and locking nothing (a case not finished is a row without values), and write
+/// `sweep.csv`, `points.csv`, `fits.json` and the figures. Returns the spec, the folder, the
+/// outcome and the labels of the cases not finished.
+pub fn report_sweep(
+    spec_file: &Path,
+    out: Option<PathBuf>,
+) -> Result<(SweepSpec, PathBuf, SweepOutcome, Vec<String>)> {
+    let (spec, out) = reopen_sweep(spec_file, out)?;
+    let jobs = sweep_jobs(&spec, &out);
+    let results: Vec<Option<JobResult>> = jobs
+        .iter()
+        .map(|j| {
+            j.finished()
+                .with_context(|| format!("case {}", j.label))
+        })
+        .collect::<Result<_>>()?;
+    let missing = jobs
+        .iter()
+        .zip(&results)
+        .filter(|(_, r)| r.is_none())
+        .map(|(j, _)| j.label.clone())
+        .collect();
+    let outcome = finish_sweep(&spec, Some(&out), &results)?;
+    Ok((spec, out, outcome, missing))
+}
+
+/// Plan the sweep of `spec_file` in `out` ([`plan_sweep`]) and submit it to Slurm: its cases
+/// not finished yet as an array, then `gbdem sweep SPEC --out OUT --report-only` depending
+/// on the array ([`gbdem_run::slurm`]). Returns the spec, the folder, the number of cases
+/// and what was submitted.
+pub fn submit_sweep(
+    spec_file: &Path,
+    out: Option<PathBuf>,
+    opts: &SlurmOptions,
+) -> Result<(SweepSpec, PathBuf, usize, Submitted)> {
+    let (spec, out, jobs, _lock) = plan_sweep(spec_file, out)?;
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let study_dir = abs(&out);
+    let indices = jobs
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.status() != gbdem_run::case::CaseStatus::Finished)
+        .map(|(k, _)| k)
+        .collect();
+    let report = vec![
+        "sweep".to_string(),
+        abs(spec_file).to_string_lossy().into_owned(),
+        "--out".into(),
+        study_dir.to_string_lossy().into_owned(),
+        "--report-only".into(),
+    ];
+    let submitted = gbdem_run::slurm::submit(
+        &Submission {
+            name: spec.name.clone(),
+            study_dir,
+            work: Work::Cases { indices, report },
+        },
+        opts,
+    )?;
+    Ok((spec, out, jobs.len(), submitted))
 }
