@@ -29,8 +29,14 @@ find_bin() { # the program $1 on PATH, else in /usr/sbin or /sbin
         { echo "local-slurm: $1 not found (apt-get install slurmctld slurmd slurm-client munge)" >&2; exit 1; }
 }
 
+pid_in() { # the pid in pid file $1 (empty if none)
+    cat "$1" 2>/dev/null || true
+}
+
 alive() { # whether the process of pid file $1 runs
-    [ -s "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null
+    local pid
+    pid=$(pid_in "$1")
+    [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null
 }
 
 wait_gone() { # wait up to $2 s for the process of pid file $1 to end
@@ -43,9 +49,11 @@ wait_gone() { # wait up to $2 s for the process of pid file $1 to end
 }
 
 stop_pid() { # end the process of pid file $1 (TERM, then KILL after 10 s)
-    if alive "$1"; then
-        kill -TERM "$(cat "$1")" 2>/dev/null || true
-        wait_gone "$1" 10 || kill -KILL "$(cat "$1")" 2>/dev/null || true
+    local pid
+    pid=$(pid_in "$1")
+    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then
+        kill -TERM "$pid" 2>/dev/null || true
+        wait_gone "$1" 10 || kill -KILL "$pid" 2>/dev/null || true
         wait_gone "$1" 5 || true
     fi
 }
@@ -168,7 +176,7 @@ stop() {
     local left=0
     for p in slurmctld slurmd munged; do
         if alive "$dir/$p.pid"; then
-            echo "local-slurm: $p (pid $(cat "$dir/$p.pid")) is still running" >&2
+            echo "local-slurm: $p (pid $(pid_in "$dir/$p.pid")) is still running" >&2
             left=1
         fi
     done

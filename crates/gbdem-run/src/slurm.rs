@@ -120,7 +120,10 @@ impl Submitted {
     /// job); `None` for a dry run.
     pub fn first_job(&self) -> Option<&str> {
         let j = &self.jobs;
-        j.cases.as_deref().or(j.single.as_deref()).or(j.report.as_deref())
+        j.cases
+            .as_deref()
+            .or(j.single.as_deref())
+            .or(j.report.as_deref())
     }
 
     /// What was written and submitted, line by line, for the user (`what`: the command).
@@ -283,6 +286,7 @@ fn common_header(opts: &SlurmOptions, name: &str, cpus: usize, output: &Path) ->
 /// The body that runs `command` so that the time-limit warning (USR1) saves its state and
 /// requeues the job `requeue` (a shell word), and a SIGTERM to the script is passed on.
 fn guarded_run(command: &str, what: &str, requeue: &str) -> String {
+    let shown = requeue.replace('"', "");
     format!(
         r#"echo "gbdem: {what}, job $SLURM_JOB_ID on $(hostname), start $(date -u +%Y-%m-%dT%H:%M:%SZ), restart ${{SLURM_RESTART_COUNT:-0}}"
 warned=0
@@ -302,7 +306,7 @@ done
 echo "gbdem: {what} ended with exit code $rc at $(date -u +%Y-%m-%dT%H:%M:%SZ)"
 if [ "$rc" -eq 130 ] && [ "$cancelled" -eq 0 ]; then
     # 130: stopped with its state saved (warned: $warned); run it again from that state
-    echo "gbdem: requeueing {requeue}"
+    echo "gbdem: requeueing {shown}"
     scontrol requeue {requeue}
 fi
 exit "$rc"
@@ -472,7 +476,10 @@ fn sbatch(sbatch: &Path, args: &[String]) -> Result<String> {
     let text = String::from_utf8_lossy(&out.stdout);
     let id = text.trim().split(';').next().unwrap_or("").to_string();
     if id.is_empty() || !id.bytes().all(|b| b.is_ascii_digit()) {
-        anyhow::bail!("sbatch {}: no job id in its output {text:?}", args.join(" "));
+        anyhow::bail!(
+            "sbatch {}: no job id in its output {text:?}",
+            args.join(" ")
+        );
     }
     Ok(id)
 }
@@ -627,16 +634,23 @@ mod tests {
         assert_eq!(quote("/a/b-c_d.toml"), "/a/b-c_d.toml");
         assert_eq!(quote("a b"), "'a b'");
         assert_eq!(quote("it's"), "'it'\\''s'");
-        assert_eq!(quote("minerals.clay.fraction=0.3"), "minerals.clay.fraction=0.3");
+        assert_eq!(
+            quote("minerals.clay.fraction=0.3"),
+            "minerals.clay.fraction=0.3"
+        );
         assert_eq!(quote("$HOME"), "'$HOME'");
     }
 
     #[test]
     fn the_case_array_script_runs_one_case_per_task_and_requeues_on_a_saved_stop() {
-        let s = case_script(&sub(Work::Cases {
-            indices: vec![0, 1, 2, 3, 6],
-            report: vec![],
-        }), &opts(), &[0, 1, 2, 3, 6])
+        let s = case_script(
+            &sub(Work::Cases {
+                indices: vec![0, 1, 2, 3, 6],
+                report: vec![],
+            }),
+            &opts(),
+            &[0, 1, 2, 3, 6],
+        )
         .unwrap();
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines[0], "#!/bin/bash");
@@ -672,16 +686,29 @@ mod tests {
         o.partition = None;
         o.time = None;
         o.max_running = None;
-        let s = case_script(&sub(Work::Cases { indices: vec![0], report: vec![] }), &o, &[0])
-            .unwrap();
+        let s = case_script(
+            &sub(Work::Cases {
+                indices: vec![0],
+                report: vec![],
+            }),
+            &o,
+            &[0],
+        )
+        .unwrap();
         assert!(!s.contains("--partition") && !s.contains("--time"), "{s}");
-        assert!(s.contains("#SBATCH --array=0\n") && s.contains("B:USR1@120"), "{s}");
+        assert!(
+            s.contains("#SBATCH --array=0\n") && s.contains("B:USR1@120"),
+            "{s}"
+        );
     }
 
     #[test]
     fn the_report_script_runs_the_report_command_only() {
         let s = report_script(
-            &sub(Work::Cases { indices: vec![0], report: vec![] }),
+            &sub(Work::Cases {
+                indices: vec![0],
+                report: vec![],
+            }),
             &opts(),
             &[
                 "sweep".into(),
@@ -692,7 +719,9 @@ mod tests {
             ],
         );
         assert!(s.contains("#SBATCH --cpus-per-task=1\n"), "{s}");
-        assert!(s.contains("#SBATCH --output=/home/me/work/runs/sweep-clay/slurm/logs/report.out\n"));
+        assert!(
+            s.contains("#SBATCH --output=/home/me/work/runs/sweep-clay/slurm/logs/report.out\n")
+        );
         assert!(
             s.contains("\nexec /opt/gbdem/bin/gbdem --threads 1 sweep '/home/me/my sweep.toml' --out /home/me/work/runs/sweep-clay --report-only\n"),
             "{s}"
@@ -703,15 +732,24 @@ mod tests {
     #[test]
     fn a_single_job_requeues_itself() {
         let s = single_script(
-            &sub(Work::Single { command: vec![], cpus: 6 }),
+            &sub(Work::Single {
+                command: vec![],
+                cpus: 6,
+            }),
             &opts(),
             &["calibrate".into(), "/c.toml".into()],
             6,
         )
         .unwrap();
         assert!(s.contains("#SBATCH --cpus-per-task=6\n"), "{s}");
-        assert!(s.contains("/opt/gbdem/bin/gbdem --threads 6 calibrate /c.toml &\n"), "{s}");
-        assert!(s.contains("    scontrol requeue \"$SLURM_JOB_ID\"\n"), "{s}");
+        assert!(
+            s.contains("/opt/gbdem/bin/gbdem --threads 6 calibrate /c.toml &\n"),
+            "{s}"
+        );
+        assert!(
+            s.contains("    scontrol requeue \"$SLURM_JOB_ID\"\n"),
+            "{s}"
+        );
         assert!(!s.contains("--array"), "{s}");
     }
 

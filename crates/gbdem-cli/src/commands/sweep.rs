@@ -37,7 +37,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         let (spec, out, outcome, missing) =
             gbdem_studies::run::sweep::report_sweep(&args.spec, args.out.clone())?;
         if !missing.is_empty() {
-            eprintln!("{} cases not finished: {}", missing.len(), missing.join(", "));
+            eprintln!(
+                "{} cases not finished: {}",
+                missing.len(),
+                missing.join(", ")
+            );
         }
         (spec, out, outcome)
     } else {

@@ -3,6 +3,7 @@
 mod config_errors;
 mod lab_runs;
 mod long_runs;
+mod slurm;
 mod specimen;
 mod studies;
 

@@ -177,10 +177,7 @@ pub fn report_sweep(
     let jobs = sweep_jobs(&spec, &out);
     let results: Vec<Option<JobResult>> = jobs
         .iter()
-        .map(|j| {
-            j.finished()
-                .with_context(|| format!("case {}", j.label))
-        })
+        .map(|j| j.finished().with_context(|| format!("case {}", j.label)))
         .collect::<Result<_>>()?;
     let missing = jobs
         .iter()
