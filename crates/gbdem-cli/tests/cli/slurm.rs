@@ -262,9 +262,12 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         out.join(format!("cases/minerals.clay.fraction={h}/seed{s}"))
     };
     let limit = Duration::from_secs(240);
-    // case 0: its gbdem gets SIGTERM once it runs (a kill from outside Slurm's job control)
-    wait_for("case 0 to start", limit, || {
-        read(&log(0)).contains("gbdem: pid ") && case_dir(0).join("run.json").exists()
+    // a case is loading once it writes snapshot frames (its genesis is over)
+    let loading =
+        |k: usize| std::fs::metadata(case_dir(k).join("frames.bin")).is_ok_and(|m| m.len() > 0);
+    // case 0: its gbdem gets SIGTERM while it loads (a kill from outside Slurm's job control)
+    wait_for("case 0 to load", limit, || {
+        read(&log(0)).contains("gbdem: pid ") && loading(0)
     });
     let text = read(&log(0));
     let pid = text
@@ -280,16 +283,18 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
             .unwrap()
             .success()
     );
-    // case 1: its batch shell gets the warning of the time limit, once Slurm has the task
-    // running (a signal while slurmd still launches it is refused and retried by scancel)
-    wait_for("case 1 to start", limit, || {
-        read(&log(1)).contains("generating the") && case_dir(1).join("run.json").exists()
-    });
-    std::thread::sleep(Duration::from_secs(1));
-    let warn = slurm.client(
-        "scancel",
-        &["--signal=USR1", "--batch", &format!("{array}_1")],
-    );
+    // case 1: its batch shell gets the warning of the time limit while it loads
+    wait_for("case 1 to load", limit, || loading(1));
+    // by the task's own job id: Slurm 22.05 signals `ARRAY_1` of a throttled array (`%2`)
+    // but then answers "Job can not be altered now" for the pending rest, and scancel retries
+    let text = read(&log(1));
+    let task_job = text
+        .split(", job ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .unwrap()
+        .to_string();
+    let warn = slurm.client("scancel", &["--signal=USR1", "--batch", &task_job]);
     assert!(warn.status.success(), "{}", stderr(&warn));
     // both requeue themselves; Slurm holds a requeued job back for about two minutes
     // (BeginTime), which the test lifts
@@ -322,6 +327,17 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         assert!(text.contains("restart 1"), "{text}");
         let (stopped, resumed) = interrupted_and_resumed(&text);
         assert_eq!(stopped, resumed, "{text}");
+        let summary = super::json(&case_dir(k).join("summary.json"));
+        let steps = |key: &str| summary[key].as_u64().unwrap();
+        let load_from = steps("steps") - steps("load_steps");
+        assert!(
+            stopped > load_from,
+            "case {k} stopped at step {stopped}, before its loading began (step {load_from})"
+        );
+        eprintln!(
+            "case {k}: stopped and resumed at step {stopped} (loading from step {load_from} to {})",
+            steps("steps")
+        );
         let last = text
             .lines()
             .filter(|l| l.contains("ended with exit code"))
