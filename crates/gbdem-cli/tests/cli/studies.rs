@@ -456,15 +456,20 @@ fn report_only_reports_the_finished_runs_and_runs_nothing() {
 }
 
 /// `gbdem sweep --plan` writes the study folder and its case list and runs nothing;
-/// `gbdem case run DIR --index N` runs one case on its own; `gbdem study status` reads where
-/// each case stands; the sweep run afterwards reads that case back instead of running it.
+/// `gbdem case run DIR --index N` runs one case on its own, locking only its folder (a second
+/// `case run` of the same case is refused while it runs, exit code 2); `gbdem study status`
+/// reads where each case stands (running while its process holds the folder's lock); a
+/// SIGTERM stops the case with its state saved (exit code 130, status stopped), and running
+/// it again resumes it from that step; the sweep run afterwards reads that case back
+/// instead of running it. (16 × 32 mm cylinders, about 12 s a case, so the stop comes while
+/// the case loads.)
 #[test]
 fn a_planned_sweep_runs_case_by_case() {
     let dir = temp_dir("planned");
     let spec = dir.join("sweep.toml");
     std::fs::write(
         &spec,
-        format!("name = \"plan\"\nquick = true\nset = {SMALL}\nseeds = [1, 2]\n[[parameter]]\nkey = \"minerals.clay.fraction\"\nvalues = [0.3]\n"),
+        "name = \"plan\"\nquick = true\nset = [\"specimen.quick.diameter_mm=16\", \"specimen.quick.height_mm=32\"]\nseeds = [1, 2]\n[[parameter]]\nkey = \"minerals.clay.fraction\"\nvalues = [0.3]\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -490,8 +495,61 @@ fn a_planned_sweep_runs_case_by_case() {
             .output()
             .unwrap()
     };
+    // case 1 runs; stopped by SIGTERM while it loads (snapshot frames written)
+    let case1 = out.join("cases/minerals.clay.fraction=0.3/seed2");
+    let mut child = gbdem()
+        .args(["--threads", "1", "case", "run", d, "--index", "1"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while !std::fs::metadata(case1.join("frames.bin")).is_ok_and(|m| m.len() > 0) {
+        assert!(
+            t.elapsed() < Duration::from_secs(300),
+            "case 1 never loaded"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "case 1 ended early");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let s = status();
+    assert!(s.lines().any(|l| l.starts_with("1\trunning")), "{s}");
+    assert_rejected(
+        &case("1"),
+        "another gbdem process is working in this folder",
+    );
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let stopped = child.wait_with_output().unwrap();
+    let err = stderr(&stopped);
+    assert_eq!(stopped.status.code(), Some(130), "{err}");
+    assert!(!case1.join("lab_summary.json").exists(), "{err}");
+    assert!(case1.join("checkpoint.gbdem").exists(), "{err}");
+    let step = |text: &str, needle: &str| -> u64 {
+        let at = text
+            .find(needle)
+            .unwrap_or_else(|| panic!("{needle:?} not in {text}"));
+        text[at + needle.len()..]
+            .split(|c: char| !c.is_ascii_digit())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let at = step(&err, "interrupted at step ");
+    let s = status();
+    assert!(s.lines().any(|l| l.starts_with("1\tstopped")), "{s}");
     let one = case("1");
     assert!(one.status.success(), "{}", stderr(&one));
+    assert_eq!(
+        step(&stderr(&one), "resuming from the checkpoint at step "),
+        at
+    );
     let s = status();
     assert!(
         s.lines().any(|l| l.starts_with("1\tfinished"))
