@@ -98,15 +98,13 @@ pub struct StudyStatusArgs {
 /// Submitting a study to Slurm instead of running it here (docs/cluster.md).
 #[derive(Debug, Args, Clone)]
 pub struct SlurmArgs {
-    /// Submit to Slurm: the study folder, its batch scripts (`DIR/slurm/`), an array of its
-    /// cases and the report after them (a calibration: one job).
+    /// Submit to Slurm: an array of the cases, then the report (a calibration: one job).
     #[arg(long)]
     pub slurm: bool,
     /// Slurm partition of the jobs.
     #[arg(long, requires = "slurm")]
     pub partition: Option<String>,
-    /// Time limit of each job (Slurm's format: 90, 1:30:00, 2-00:00:00); a task warned of it
-    /// saves its state and is requeued.
+    /// Time limit of each job (90, 1:30:00, 2-00:00:00); a task near it saves and requeues.
     #[arg(long, requires = "slurm")]
     pub time: Option<String>,
     /// At most this many array tasks at once (a calibration: lab runs at once).

@@ -60,6 +60,26 @@ pub struct SlurmOptions {
     pub dry_run: bool,
 }
 
+impl SlurmOptions {
+    /// The options of jobs that run this very program from the current folder:
+    /// `(partition, time, max_running)`, the threads of each case, and whether it is a dry run.
+    pub fn for_this_program(
+        (partition, time, max_running): (Option<String>, Option<String>, Option<usize>),
+        threads_per_case: usize,
+        dry_run: bool,
+    ) -> Result<SlurmOptions> {
+        Ok(SlurmOptions {
+            program: std::env::current_exe().context("finding the gbdem binary")?,
+            workdir: std::env::current_dir().context("finding the current folder")?,
+            partition,
+            time,
+            max_running,
+            threads_per_case,
+            dry_run,
+        })
+    }
+}
+
 /// What a study submits.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Work {
@@ -305,8 +325,8 @@ while :; do
 done
 echo "gbdem: {what} ended with exit code $rc at $(date -u +%Y-%m-%dT%H:%M:%SZ)"
 if [ "$rc" -eq 130 ] && [ "$cancelled" -eq 0 ]; then
-    # 130: stopped with its state saved (warned: $warned); run it again from that state
-    echo "gbdem: requeueing {shown}"
+    # 130: stopped with its state saved; run it again from that state
+    echo "gbdem: requeueing {shown} (warned of the time limit: $warned)"
     scontrol requeue {requeue}
 fi
 exit "$rc"
@@ -529,6 +549,11 @@ pub fn submit(sub: &Submission, opts: &SlurmOptions) -> Result<Submitted> {
     let submit_text = submit_script(&scripts, &sub.work);
     let submit_path = dir.join("submit.sh");
     gbdem_output::atomic::write_atomic(&submit_path, submit_text.as_bytes())?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&submit_path, std::fs::Permissions::from_mode(0o755))?;
+    }
     let mut jobs = SlurmJobs::default();
     if let Some(sb) = sbatch_path {
         let arg = |p: &PathBuf| p.to_string_lossy().into_owned();

@@ -14,8 +14,8 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
         let (out, cpus, sub) =
             gbdem_studies::run::calibrate::submit(&args.spec, args.out.clone(), &opts)?;
-        eprintln!("calibrate: one job on {cpus} CPUs → {}", out.display());
-        super::common::report_submitted("calibrate", &sub);
+        let headline = format!("calibrate: one job on {cpus} CPUs → {}", out.display());
+        super::common::report_submitted("calibrate", headline, &sub);
         return Ok(());
     }
     let console = Console::new(args.quiet);

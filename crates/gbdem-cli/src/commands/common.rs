@@ -1,7 +1,7 @@
 //! What the commands share: the material flags as the run layer's model source, and the
 //! Slurm flags as the run layer's submission options.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use gbdem_run::slurm::{SlurmOptions, Submitted};
 use gbdem_run::{MaterialRef, ModelSource};
 
@@ -22,22 +22,16 @@ pub fn model_source(args: &ModelArgs) -> ModelSource {
 }
 
 /// The submission options of the Slurm flags, the jobs running this gbdem binary.
-pub fn slurm_options(args: &SlurmArgs, threads_per_case: usize) -> Result<SlurmOptions> {
-    Ok(SlurmOptions {
-        program: std::env::current_exe().context("finding the gbdem binary")?,
-        workdir: std::env::current_dir().context("finding the current folder")?,
-        partition: args.partition.clone(),
-        time: args.time.clone(),
-        max_running: args.max_running,
-        threads_per_case,
-        dry_run: args.dry_run,
-    })
+pub fn slurm_options(a: &SlurmArgs, threads_per_case: usize) -> Result<SlurmOptions> {
+    let limits = (a.partition.clone(), a.time.clone(), a.max_running);
+    SlurmOptions::for_this_program(limits, threads_per_case, a.dry_run)
 }
 
-/// Tell what a submission wrote and submitted (stderr), the first job's id on stdout.
-pub fn report_submitted(what: &str, s: &Submitted) {
-    println!("{}", s.first_job().unwrap_or(""));
-    for line in s.describe(what) {
-        eprintln!("{line}");
+/// Tell what a submission wrote and submitted (stderr, after `headline`), the first job's id
+/// (if any) on stdout.
+pub fn report_submitted(what: &str, headline: String, s: &Submitted) {
+    if let Some(id) = s.first_job() {
+        println!("{id}");
     }
+    eprintln!("{headline}\n{}", s.describe(what).join("\n"));
 }

@@ -44,8 +44,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     if args.slurm.slurm {
         let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
         let (out, n, sub) = gbdem_studies::run::reproduce::submit(&reproduction, &opts)?;
-        eprintln!("reproduce: {n} runs → {}", out.display());
-        super::common::report_submitted("reproduce", &sub);
+        let headline = format!("reproduce: {n} runs → {}", out.display());
+        super::common::report_submitted("reproduce", headline, &sub);
         return Ok(());
     }
     let console = Console::study(args.quiet || args.report_only || args.plan);

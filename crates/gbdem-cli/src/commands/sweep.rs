@@ -13,8 +13,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         let opts = super::common::slurm_options(&args.slurm, args.threads_per_case)?;
         let (spec, out, n, sub) =
             gbdem_studies::run::sweep::submit_sweep(&args.spec, args.out.clone(), &opts)?;
-        eprintln!("sweep {}: {n} cases → {}", spec.name, out.display());
-        super::common::report_submitted("sweep", &sub);
+        let headline = format!("sweep {}: {n} cases → {}", spec.name, out.display());
+        super::common::report_submitted("sweep", headline, &sub);
         return Ok(());
     }
     if args.plan {
@@ -37,11 +37,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         let (spec, out, outcome, missing) =
             gbdem_studies::run::sweep::report_sweep(&args.spec, args.out.clone())?;
         if !missing.is_empty() {
-            eprintln!(
-                "{} cases not finished: {}",
-                missing.len(),
-                missing.join(", ")
-            );
+            eprintln!("not finished: {}", missing.join(", "));
         }
         (spec, out, outcome)
     } else {

@@ -323,7 +323,13 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         let text = read(&log(k));
         eprintln!("--- case {k}:\n{text}");
         assert!(text.contains("ended with exit code 130"), "{text}");
-        assert!(text.contains(&format!("requeueing {array}_{k}")), "{text}");
+        // case 0 was not warned (a SIGTERM from outside), case 1 was (USR1)
+        assert!(
+            text.contains(&format!(
+                "requeueing {array}_{k} (warned of the time limit: {k})"
+            )),
+            "{text}"
+        );
         assert!(text.contains("restart 1"), "{text}");
         let (stopped, resumed) = interrupted_and_resumed(&text);
         assert_eq!(stopped, resumed, "{text}");
