@@ -346,8 +346,7 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         );
         let last = text
             .lines()
-            .filter(|l| l.contains("ended with exit code"))
-            .last()
+            .rfind(|l| l.contains("ended with exit code"))
             .unwrap();
         assert!(
             last.contains(&format!("case {k} ended with exit code 0 ")),
