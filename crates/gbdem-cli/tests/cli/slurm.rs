@@ -12,7 +12,10 @@
 //!   `/usr/sbin` and the test runs as root; elsewhere it is skipped with a note, unless
 //!   `GBDEM_REQUIRE_SLURM=1` (set by `.ci/run`), which makes a missing Slurm a failure.
 //! * `slurm_dry_run_and_missing_sbatch`: `--slurm --dry-run` writes the scripts and submits
-//!   nothing; `--slurm` without `sbatch` on `PATH` is an input error (exit code 2).
+//!   nothing, for a sweep, a reproduction (its report job's `--report-only` command, run
+//!   here, takes the reproduction's flags) and a calibration (one job on the CPUs of one
+//!   evaluation); `--slurm` without `sbatch` on `PATH` and a bad `--time` are input errors
+//!   (exit code 2).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -430,6 +433,17 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Run the report script's command (its `exec` line) here; it must succeed.
+fn run_report_line(script: &Path) {
+    let text = read(script);
+    let line = text
+        .lines()
+        .find_map(|l| l.strip_prefix("exec "))
+        .unwrap_or_else(|| panic!("no exec line in\n{text}"));
+    let out = Command::new("bash").args(["-c", line]).output().unwrap();
+    assert!(out.status.success(), "{line}: {}", stderr(&out));
+}
+
 #[test]
 fn slurm_dry_run_and_missing_sbatch() {
     let dir = temp_dir("slurm-dry");
@@ -465,6 +479,81 @@ fn slurm_dry_run_and_missing_sbatch() {
     );
     assert!(!dir.join("out/slurm/jobs.json").exists());
     assert!(dir.join("out/cases.json").exists() && !dir.join("out/cases").exists());
+    // the report job's command works here: the tables of a sweep with no case finished
+    run_report_line(&dir.join("out/slurm/report.sbatch"));
+    let csv = read(&dir.join("out/sweep.csv"));
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    // a reproduction: its runs as the array, its --report-only with the same flags after it
+    let repro = gbdem()
+        .current_dir(&dir)
+        .args([
+            "reproduce",
+            "--out",
+            "repro",
+            "--only",
+            "table1",
+            "--seeds",
+            "1",
+        ])
+        .args([
+            "--set",
+            "loading.max_axial_strain=0.01",
+            "--slurm",
+            "--dry-run",
+        ])
+        .output()
+        .unwrap();
+    assert!(repro.status.success(), "{}", stderr(&repro));
+    let runs = super::json(&dir.join("repro/cases.json"))["cases"]
+        .as_array()
+        .unwrap()
+        .len();
+    let script = read(&dir.join("repro/slurm/cases.sbatch"));
+    let array = format!("#SBATCH --array=0-{}", runs - 1);
+    assert!(
+        script.lines().any(|l| l == array),
+        "{array} missing:\n{script}"
+    );
+    let report = read(&dir.join("repro/slurm/report.sbatch"));
+    assert!(
+        report.contains(" reproduce --out ")
+            && report.contains("--set loading.max_axial_strain=0.01 --only table1 --report-only"),
+        "{report}"
+    );
+    run_report_line(&dir.join("repro/slurm/report.sbatch"));
+    assert!(dir.join("repro/report-partial.md").exists());
+    // a calibration: one job on the CPUs of one evaluation's runs (2 seeds × UCS here)
+    std::fs::write(
+        dir.join("cal.toml"),
+        "quick = true\nseeds = [1, 2]\nbudget = 3\n[[parameter]]\nkey = \"minerals.clay.pb_ten_mpa\"\nmin = 5.0\nmax = 20.0\n[targets]\nucs_mpa = 5.0\n",
+    )
+    .unwrap();
+    let cal = gbdem()
+        .current_dir(&dir)
+        .args([
+            "calibrate",
+            "cal.toml",
+            "--out",
+            "cal",
+            "--slurm",
+            "--dry-run",
+        ])
+        .args(["--time", "4:00:00"])
+        .output()
+        .unwrap();
+    assert!(cal.status.success(), "{}", stderr(&cal));
+    let job = read(&dir.join("cal/slurm/job.sbatch"));
+    for line in [
+        "#SBATCH --cpus-per-task=2",
+        "#SBATCH --time=4:00:00",
+        "#SBATCH --requeue",
+    ] {
+        assert!(job.lines().any(|l| l == line), "{line} missing:\n{job}");
+    }
+    assert!(
+        job.contains(" --threads 2 calibrate ") && job.contains("--threads-per-case 1 &"),
+        "{job}"
+    );
     // no sbatch on PATH
     let empty = dir.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
