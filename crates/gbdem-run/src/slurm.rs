@@ -515,6 +515,16 @@ pub fn submit(sub: &Submission, opts: &SlurmOptions) -> Result<Submitted> {
         return Err(input("--max-running must be at least 1"));
     }
     warning_seconds(opts.time.as_deref())?;
+    if let Some(p) = &opts.partition
+        && (p.is_empty()
+            || !p
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"-_.,".contains(&b)))
+    {
+        return Err(input(format!(
+            "--partition {p:?}: expected a Slurm partition name (letters, digits, '-', '_', '.'; several separated by ',')"
+        )));
+    }
     let sbatch_path = if opts.dry_run {
         None
     } else {
@@ -802,6 +812,13 @@ mod tests {
         let mut o = opts();
         o.max_running = Some(0);
         assert!(crate::error::is_input(&submit(&s, &o).unwrap_err()));
+        let mut o = opts();
+        o.partition = Some("a b".into());
+        let e = submit(&s, &o).unwrap_err();
+        assert!(
+            crate::error::is_input(&e) && e.to_string().contains("--partition"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
