@@ -19,6 +19,8 @@
 //!   folder without a reproduction it is an input error (exit code 2); run again, the
 //!   reproduction rewrites the partial report after each case it finishes and replaces it by
 //!   the final one at the end.
+//! * `a_calibration_stops_on_sigterm_with_its_state_saved`: SIGTERM while an evaluation's UCS
+//!   run loads: exit code 130, the run's checkpoint saved, no report.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -578,5 +580,71 @@ fn a_planned_sweep_runs_case_by_case() {
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
     assert_eq!(status().matches("finished").count(), 2);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A calibration stopped by SIGTERM (as a batch job warned of its time limit) stops its
+/// evaluation's lab runs with their state saved and exits with code 130, instead of running
+/// on to its end.
+#[test]
+fn a_calibration_stops_on_sigterm_with_its_state_saved() {
+    let dir = temp_dir("cal-sigterm");
+    let spec = dir.join("cal.toml");
+    std::fs::write(
+        &spec,
+        format!("quick = true\nset = {SMALL}\nseeds = [1]\nbudget = 8\n[[parameter]]\nkey = \"minerals.clay.pb_ten_mpa\"\nmin = 5.0\nmax = 20.0\n[targets]\nucs_mpa = 5.0\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let mut child = gbdem()
+        .args(["--threads", "1", "calibrate"])
+        .arg(&spec)
+        .arg("--out")
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    // the first evaluation's UCS run is loading (snapshot frames written)
+    let loading = || {
+        std::fs::read_dir(out.join("evals"))
+            .ok()
+            .is_some_and(|evals| {
+                evals.filter_map(|e| e.ok()).any(|e| {
+                    std::fs::metadata(e.path().join("seed1/ucs/frames.bin"))
+                        .is_ok_and(|m| m.len() > 0)
+                })
+            })
+    };
+    let t = Instant::now();
+    while !loading() {
+        assert!(
+            t.elapsed() < Duration::from_secs(300),
+            "no evaluation started"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the calibration ended early"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let done = child.wait_with_output().unwrap();
+    let err = stderr(&done);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted at step"), "{err}");
+    assert!(!out.join("calibration.md").exists(), "{err}");
+    let saved = std::fs::read_dir(out.join("evals"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| e.path().join("seed1/ucs/checkpoint.gbdem").exists());
+    assert!(saved, "no checkpoint saved: {err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

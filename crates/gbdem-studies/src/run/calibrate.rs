@@ -84,6 +84,17 @@ fn lab_runs(jobs: &[Job], results: Vec<JobResult>) -> LabRuns {
     runs
 }
 
+/// What an evaluation's lab runs may tell the calibration's observer: only whether to stop
+/// (Ctrl-C, SIGTERM, a batch job's time-limit warning), so a stop saves the runs' state;
+/// their notes and progress stay quiet (one note per evaluation says how it went).
+struct StopOnly<'a>(&'a dyn Observer);
+
+impl Observer for StopOnly<'_> {
+    fn should_stop(&self, step: u64) -> bool {
+        self.0.should_stop(step)
+    }
+}
+
 impl Evaluator for RunEvaluator<'_> {
     fn evaluate(&mut self, r: &EvalRequest<'_>) -> crate::Result<Measured> {
         let dir = self.out.join("evals").join(&r.folder);
@@ -94,7 +105,12 @@ impl Evaluator for RunEvaluator<'_> {
             r.needs,
             &format!("evaluation {}", r.index),
         );
-        match run_jobs(&jobs, self.threads_per_case, &gbdem_run::Silent, &|| {}) {
+        match run_jobs(
+            &jobs,
+            self.threads_per_case,
+            &StopOnly(self.observer),
+            &|| {},
+        ) {
             Ok(results) => Ok(measure(&lab_runs(&jobs, results))),
             Err(e) => {
                 let msg = format!("{e:#}");
