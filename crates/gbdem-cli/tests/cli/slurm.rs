@@ -7,7 +7,8 @@
 //!   `--signal=B:USR1@…` sends), checks that both tasks requeue themselves and resume from
 //!   the step they saved, waits for the array and the report job, and compares the tables,
 //!   the fit and every case's files with a local run of the same sweep: identical but for the
-//!   wall-clock seconds. Slurm is shut down (`scontrol shutdown`, munged stopped) also when
+//!   wall-clock seconds; then a 2-evaluation calibration as one job, whose
+//!   `calibration.json` and `calibrated.toml` equal a local calibration's. Slurm is shut down (`scontrol shutdown`, munged stopped) also when
 //!   the test fails, and no daemon may be left. It runs where `slurmctld` is on `PATH` or in
 //!   `/usr/sbin` and the test runs as root; elsewhere it is skipped with a note, unless
 //!   `GBDEM_REQUIRE_SLURM=1` (set by `.ci/run`), which makes a missing Slurm a failure.
@@ -31,6 +32,19 @@ seeds = [1, 2]
 [[parameter]]
 key = "minerals.clay.fraction"
 values = [0.3, 0.6]
+"#;
+
+/// A calibration of two evaluations on 12 × 24 mm cylinders (about 5 s each).
+const CAL: &str = r#"quick = true
+set = ["specimen.quick.diameter_mm=12", "specimen.quick.height_mm=24"]
+seeds = [1]
+budget = 2
+[[parameter]]
+key = "minerals.clay.pb_ten_mpa"
+min = 5.0
+max = 20.0
+[targets]
+ucs_mpa = 5.0
 "#;
 
 fn find_program(name: &str) -> Option<PathBuf> {
@@ -268,6 +282,13 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
     // a case is loading once it writes snapshot frames (its genesis is over)
     let loading =
         |k: usize| std::fs::metadata(case_dir(k).join("frames.bin")).is_ok_and(|m| m.len() > 0);
+    let pending_begin = |k: usize| {
+        let q = slurm.client(
+            "squeue",
+            &["-h", "-j", &format!("{array}_{k}"), "-o", "%t %r"],
+        );
+        String::from_utf8_lossy(&q.stdout).contains("PD BeginTime")
+    };
     // case 0: its gbdem gets SIGTERM while it loads (a kill from outside Slurm's job control)
     wait_for("case 0 to load", limit, || {
         read(&log(0)).contains("gbdem: pid ") && loading(0)
@@ -286,10 +307,20 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
             .unwrap()
             .success()
     );
-    // case 1: its batch shell gets the warning of the time limit while it loads
-    wait_for("case 1 to load", limit, || loading(1));
-    // by the task's own job id: Slurm 22.05 signals `ARRAY_1` of a throttled array (`%2`)
-    // but then answers "Job can not be altered now" for the pending rest, and scancel retries
+    // case 1: its batch shell gets the warning of the time limit (USR1) while it loads, by
+    // the task's own job id, once the array is calm (case 0 requeued, case 2 started in its
+    // place): Slurm 22.05 delivers the signal but answers "Job can not be altered now" when
+    // a task of a throttled array is in transition, and scancel then retries until it gives
+    // up; so what counts is that the signal arrived
+    wait_for("case 0's requeue", limit, || pending_begin(0));
+    wait_for("case 2 to start", limit, || {
+        read(&log(2)).contains("generating the")
+    });
+    std::thread::sleep(Duration::from_secs(1));
+    assert!(
+        loading(1) && !case_dir(1).join("lab_summary.json").exists(),
+        "case 1 is not loading"
+    );
     let text = read(&log(1));
     let task_job = text
         .split(", job ")
@@ -298,17 +329,18 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         .unwrap()
         .to_string();
     let warn = slurm.client("scancel", &["--signal=USR1", "--batch", &task_job]);
-    assert!(warn.status.success(), "{}", stderr(&warn));
+    if !warn.status.success() {
+        assert!(
+            read(&log(1)).contains("(warned of the time limit: 1)"),
+            "the warning did not arrive: {}",
+            stderr(&warn)
+        );
+        eprintln!("scancel: {} (the signal arrived)", stderr(&warn).trim());
+    }
     // both requeue themselves; Slurm holds a requeued job back for about two minutes
     // (BeginTime), which the test lifts
     for k in [0, 1] {
-        wait_for("the requeue", limit, || {
-            let q = slurm.client(
-                "squeue",
-                &["-h", "-j", &format!("{array}_{k}"), "-o", "%t %r"],
-            );
-            String::from_utf8_lossy(&q.stdout).contains("PD BeginTime")
-        });
+        wait_for("the requeue", limit, || pending_begin(k));
         let up = slurm.client(
             "scontrol",
             &["update", &format!("JobId={array}_{k}"), "StartTime=now"],
@@ -375,6 +407,35 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
     assert_eq!(listed.matches("\tfinished\t").count(), 4, "{listed}");
     assert!(stderr(&status).contains(&format!("cases job {array}")));
 
+    // a calibration as one job (2 evaluations of one 12 × 24 mm UCS run)
+    std::fs::write(dir.join("cal.toml"), CAL).unwrap();
+    let cal = gbdem()
+        .current_dir(&dir)
+        .env("SLURM_CONF", slurm.conf())
+        .args([
+            "calibrate",
+            "cal.toml",
+            "--out",
+            "cal",
+            "--slurm",
+            "--time",
+            "10",
+        ])
+        .output()
+        .unwrap();
+    assert!(cal.status.success(), "{}", stderr(&cal));
+    let cal_job = String::from_utf8_lossy(&cal.stdout).trim().to_string();
+    wait_for("the calibration job", limit, || {
+        let q = slurm.client("squeue", &["-h", "-j", &cal_job]);
+        q.status.success() && q.stdout.is_empty()
+    });
+    let cal_log = read(&dir.join("cal/slurm/logs/job.out"));
+    eprintln!("--- calibration job:\n{cal_log}");
+    assert!(
+        cal_log.contains("study ended with exit code 0"),
+        "{cal_log}"
+    );
+
     // Slurm down, no daemon left
     let stop = slurm.stop();
     assert!(stop.status.success(), "{}", stderr(&stop));
@@ -407,6 +468,26 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
             "{f}"
         );
     }
+    let local_cal = gbdem()
+        .current_dir(&dir)
+        .args([
+            "--threads",
+            "1",
+            "calibrate",
+            "cal.toml",
+            "--out",
+            "local-cal",
+        ])
+        .output()
+        .unwrap();
+    assert!(local_cal.status.success(), "{}", stderr(&local_cal));
+    for f in ["calibration.json", "calibrated.toml"] {
+        assert_eq!(
+            read(&dir.join("cal").join(f)),
+            read(&dir.join("local-cal").join(f)),
+            "calibration: {f}"
+        );
+    }
     for k in 0..4 {
         let (a, b) = (
             case_dir(k),
@@ -427,7 +508,8 @@ fn slurm_runs_a_sweep_like_the_local_runner() {
         }
     }
     eprintln!(
-        "4 cases through Slurm (2 stopped, requeued, resumed) and the report: {slurm_seconds:.1} s; the local sweep: {local_seconds:.1} s; the Slurm results equal the local ones (but for the wall-clock seconds)"
+        "4 cases through Slurm (2 stopped, requeued, resumed) and the report: {slurm_seconds:.1} s; the local sweep: {local_seconds:.1} s; the Slurm results equal the local ones (but for the wall-clock seconds); the calibration job's result equals the local one; whole test {:.1} s",
+        t0.elapsed().as_secs_f64()
     );
     drop(slurm);
     let _ = std::fs::remove_dir_all(&dir);
