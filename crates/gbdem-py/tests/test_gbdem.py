@@ -219,3 +219,24 @@ def test_a_sweep_from_a_dict_equals_the_cli_sweep(tmp_path):
             if not any(k in col for k in MACHINE_KEYS):
                 same = np.array_equal(py_t[col], cli_t[col], equal_nan=py_t[col].dtype.kind == "f")
                 assert same, f"{name}: {col}"
+
+
+def test_a_calibration_equals_the_cli_calibration(tmp_path):
+    spec = {
+        "preset": "mudstone",
+        "set": ["specimen.quick.diameter_mm=12", "specimen.quick.height_mm=24",
+                "loading.max_axial_strain=0.002"],
+        "quick": True,
+        "seeds": [1],
+        "budget": 2,
+        "parameter": [{"name": "stiffness", "scale": ["minerals.*.emod_gpa", "interface.emod_gpa"],
+                       "min": 0.5, "max": 4.0, "start": 1.0}],
+        "targets": {"young_gpa": "lab"},
+    }
+    study = gbdem.calibrate(spec, out=tmp_path / "py", threads=2)
+    assert "calibration.json" in study.files
+    spec_file = Path(str(tmp_path / "py") + ".calibrate.toml")
+    done = cli("calibrate", str(spec_file), "--out", str(tmp_path / "cli"), "--threads", "2", "--quiet")
+    assert done.returncode == 0, done.stderr
+    for name in ["calibrated.toml", "calibration.json"]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
