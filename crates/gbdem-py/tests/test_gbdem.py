@@ -97,22 +97,26 @@ def test_an_interrupted_run_resumes_to_the_same_bits(quick_ucs, tmp_path):
     out = tmp_path / "stopped"
     script = textwrap.dedent(
         f"""
+        import signal
         import gbdem
+        # a process started in the background inherits SIGINT ignored; Ctrl-C as a terminal has it
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         try:
             gbdem.ucs(gbdem.preset("mudstone"), quick=True, seed=1, out={str(out)!r}, threads=1)
         except KeyboardInterrupt:
             print("interrupted")
         """
     )
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
     # Ctrl-C once the run folder exists (during the genesis): the run stops at its first
     # check, when loading starts, and saves its state there
     deadline = time.time() + 120
     while not (out / "run.json").exists() and time.time() < deadline:
         time.sleep(0.05)
     p.send_signal(signal.SIGINT)
-    stdout, _ = p.communicate(timeout=120)
-    assert "interrupted" in stdout
+    stdout, stderr = p.communicate(timeout=120)
+    assert "interrupted" in stdout, f"exit {p.returncode}; stdout {stdout!r}; stderr {stderr!r}"
     assert (out / "checkpoint.gbdem").is_file(), "no state saved"
     assert not (out / "summary.json").exists()
     resumed = gbdem.ucs(gbdem.preset("mudstone"), out=out, resume=True, threads=2)
